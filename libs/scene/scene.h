@@ -1,0 +1,99 @@
+// The in-memory scene every tool works on (CONVENTIONS.md "Scenes and
+// meshes"): meshes with their lightmap UVs, materials, punctual lights, and
+// the atlas settings recorded by `unwrap`. Read from glTF 2.0 (.gltf/.glb)
+// or, through OpenMesh, OBJ/PLY/OFF/STL/OM; written back losslessly for
+// everything a tool did not change (scene_io.h).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace lm::scene {
+
+using MatrixX3d = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using MatrixX2d = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+using MatrixX3i = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+struct Material {
+  std::string name;
+  Eigen::Vector3d albedo{1, 1, 1};    ///< baseColorFactor (× mean of baseColorTexture)
+  Eigen::Vector3d emission{0, 0, 0};  ///< emissiveFactor × emissiveStrength, nits (cd/m²)
+  bool double_sided = false;
+  bool is_emitter() const { return emission.maxCoeff() > 0.0; }
+};
+
+enum class LightType { Point, Spot, Directional };
+
+/// A KHR_lights_punctual light placed in world space.
+struct PunctualLight {
+  std::string name;
+  LightType type = LightType::Point;
+  Eigen::Vector3d color{1, 1, 1};
+  double intensity = 1.0;  ///< candela (point, spot) or lux (directional)
+  Eigen::Vector3d position{0, 0, 0};    ///< world, metres (point, spot)
+  Eigen::Vector3d direction{0, 0, -1};  ///< world, unit: the way the light travels (spot, directional)
+  double range = 0.0;                   ///< metres; 0 = infinite
+  double inner_cone_angle = 0.0;        ///< radians (spot)
+  double outer_cone_angle = 0.7853981633974483;  ///< radians (spot)
+};
+
+/// One glTF primitive as placed by one node (or one OpenMesh file). Vertex
+/// attributes are in the primitive's own (local) space, exactly as read, so
+/// that writing back is lossless; `to_world` places them.
+struct Mesh {
+  std::string name;
+  MatrixX3d V;    ///< #V×3 positions, metres, local space
+  MatrixX3d N;    ///< #V×3 unit normals, local space, or empty
+  MatrixX2d UV0;  ///< #V×2 TEXCOORD_0 (material UVs, never changed), or empty
+  MatrixX2d UV1;  ///< #V×2 TEXCOORD_1 (lightmap UVs, glTF convention), or empty
+  /// Other per-vertex attributes (TANGENT, COLOR_0, ...), #V rows each,
+  /// carried through vertex splits and refinement.
+  std::map<std::string, Eigen::MatrixXd> other_attributes;
+  MatrixX3i F;  ///< #F×3 vertex indices, counter-clockwise = front
+  int material = -1;  ///< index into Scene::materials, -1 = default white
+  Eigen::Affine3d to_world = Eigen::Affine3d::Identity();
+
+  // Where the primitive came from, for writing it back (-1 when not glTF).
+  int gltf_node = -1;
+  int gltf_mesh = -1;
+  int gltf_primitive = -1;
+
+  Eigen::Index vertex_count() const { return V.rows(); }
+  Eigen::Index triangle_count() const { return F.rows(); }
+  bool has_lightmap_uvs() const { return UV1.rows() == V.rows() && V.rows() > 0; }
+};
+
+/// Atlas settings recorded by `unwrap` (glTF: asset.extras.lightmap).
+struct AtlasInfo {
+  int resolution = 0;          ///< texels per side of the square atlas; 0 = unknown
+  int padding = 0;             ///< gutter texels between charts
+  double texels_per_unit = 0;  ///< texels per metre at the standard layout
+};
+
+struct GltfDocument;  // the original glTF, kept for lossless writing (scene_io.cpp)
+
+struct Scene {
+  std::string source_path;
+  std::vector<Mesh> meshes;
+  std::vector<Material> materials;
+  std::vector<PunctualLight> lights;
+  AtlasInfo atlas;
+  std::shared_ptr<const GltfDocument> gltf;  ///< null for non-glTF sources
+
+  /// The material of a mesh (a default white one for material -1).
+  const Material& material_of(const Mesh& mesh) const;
+  /// Receivers get lightmap texels; emitters are lights, not receivers.
+  bool is_receiver(const Mesh& mesh) const { return !material_of(mesh).is_emitter(); }
+};
+
+/// World-space positions of a mesh (#V×3, metres).
+MatrixX3d world_positions(const Mesh& mesh);
+/// World-space unit normals of a mesh (#V×3); from the faces when the mesh has none.
+MatrixX3d world_normals(const Mesh& mesh);
+
+}  // namespace lm::scene
