@@ -1,0 +1,44 @@
+#include "exr/png_io.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+
+namespace lm::exr {
+namespace {
+
+TEST(Png, RoundTripQuantisesTo8Bits) {
+  const auto dir = std::filesystem::temp_directory_path() / "lm-png-tests";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "ramp.png").string();
+  Image image(4, 2, {"R", "G", "B"});
+  for (std::size_t i = 0; i < image.texel_count(); ++i) {
+    image.channel("R").texels[i] = float(i) / 7.0f;
+    image.channel("B").texels[i] = 2.0f;  // clamped to 1
+  }
+  write_png(path, image);
+  const Image back = read_png(path);
+  ASSERT_EQ(back.width, 4);
+  for (std::size_t i = 0; i < image.texel_count(); ++i) {
+    EXPECT_NEAR(back.channel("R").texels[i], image.channel("R").texels[i], 0.5f / 255.0f);
+    EXPECT_EQ(back.channel("B").texels[i], 1.0f);
+    EXPECT_EQ(back.channel("A").texels[i], 1.0f);
+  }
+}
+
+TEST(Png, SrgbEncodeMatchesTheStandardAtKnownPoints) {
+  // IEC 61966-2-1: linear 0.0031308 is the knee, 0.18 encodes to ~0.4614, 1 to 1.
+  EXPECT_NEAR(srgb_encode(0.0031308f), 0.04045f, 1e-5f);
+  EXPECT_NEAR(srgb_encode(0.18f), 0.46135f, 1e-4f);
+  EXPECT_FLOAT_EQ(srgb_encode(1.0f), 1.0f);
+  EXPECT_EQ(srgb_encode(-3.0f), 0.0f);
+}
+
+TEST(Png, ReadingATextFileIsAnError) {
+  EXPECT_THROW(read_png(LM_SOURCE_DIR "/CMakeLists.txt"), Error);
+}
+
+}  // namespace
+}  // namespace lm::exr
