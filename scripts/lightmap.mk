@@ -1,0 +1,102 @@
+# The adaptive lightmap pipeline as a make build (scripts/lightmap is the
+# friendly wrapper):
+#
+#   make -f scripts/lightmap.mk SCENE=scenes/demo.gltf OUT=out/demo \
+#        [RESOLUTION=512] [SAMPLES=64] [PASSES=1] [EFFECTS=direct,ao,indirect] \
+#        [UNWRAP_OPTS=...] [BAKE_OPTS=...] [WAVELET_OPTS=...] [RELAX_OPTS=...] \
+#        [REMAP_OPTS=...] [COMPOSE_OPTS=...]
+#
+# unwrap → bake (pass 0) → wavelet → relax → remap → bake (pass 1) → ... →
+# compose. Every intermediate stays in OUT under a stable name. Options are
+# dependencies too: changing RELAX_OPTS re-runs relax and what follows it,
+# nothing before. Every tool writes its output atomically, so a failed stage
+# leaves nothing behind and the next run resumes where it stopped.
+
+SCENE ?= $(error SCENE is not set: make -f scripts/lightmap.mk SCENE=scene.gltf OUT=dir)
+OUT ?= out/$(basename $(notdir $(SCENE)))
+ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))..)
+BIN ?= $(ROOT)/build/bin
+RESOLUTION ?= 512
+SAMPLES ?= 64
+PASSES ?= 1
+EFFECTS ?= direct
+THREADS ?= 0
+UNWRAP_OPTS ?=
+BAKE_OPTS ?=
+WAVELET_OPTS ?=
+RELAX_OPTS ?=
+REMAP_OPTS ?=
+COMPOSE_OPTS ?=
+
+COMMON := --quiet --threads $(THREADS)
+STAGE := $(ROOT)/scripts/stage $(OUT)
+comma := ,
+effects := $(subst $(comma), ,$(EFFECTS))
+
+# $(call options,NAME,TEXT): a file under OUT/.options whose content is TEXT,
+# rewritten (and so newer) only when TEXT changes.
+options = $(shell mkdir -p $(OUT)/.options && f=$(OUT)/.options/$(1) && \
+  { [ -f $$f ] && [ "$$(cat $$f)" = '$(2)' ] || printf '%s' '$(2)' > $$f; } && echo $$f)
+
+unwrap_options := $(call options,unwrap,--resolution $(RESOLUTION) $(UNWRAP_OPTS))
+bake_options := $(call options,bake,--samples $(SAMPLES) $(BAKE_OPTS))
+wavelet_options := $(call options,wavelet,$(WAVELET_OPTS))
+relax_options := $(call options,relax,$(RELAX_OPTS))
+remap_options := $(call options,remap,$(REMAP_OPTS))
+compose_options := $(call options,compose,$(EFFECTS) $(COMPOSE_OPTS))
+
+# Stable names of pass k: pass 1 is gradient.exr, warp.exr, adaptive.gltf,
+# pass1.exr; later passes number their files (gradient2.exr, ...).
+suffix = $(if $(filter 1,$(1)),,$(1))
+layout = $(if $(filter 0,$(1)),$(OUT)/atlas.gltf,$(OUT)/adaptive$(call suffix,$(1)).gltf)
+passes := $(shell seq 1 $(PASSES))
+final_layout := $(call layout,$(PASSES))
+final_direct := $(OUT)/pass$(PASSES).exr
+
+.PHONY: all
+all: $(OUT)/final.exr $(OUT)/final.gltf $(OUT)/report.json $(OUT)/pictures.stamp
+
+$(OUT)/atlas.gltf: $(SCENE) $(unwrap_options) $(BIN)/unwrap
+	@mkdir -p $(OUT)
+	$(STAGE) unwrap $(BIN)/unwrap $(SCENE) -o $@ $(COMMON) --resolution $(RESOLUTION) --report $(OUT)/atlas-report.json $(UNWRAP_OPTS)
+
+$(OUT)/pass0.exr: $(OUT)/atlas.gltf $(bake_options) $(BIN)/bake
+	$(STAGE) bake-pass0 $(BIN)/bake $< -o $@ $(COMMON) --effect direct --samples $(SAMPLES) $(BAKE_OPTS)
+
+# One modification pass: the lightmap of pass k-1 on layout k-1 gives layout k.
+define modification_pass
+$(OUT)/gradient$(call suffix,$(1)).exr: $(OUT)/pass$(shell echo $$(($(1)-1))).exr $(wavelet_options) $(BIN)/wavelet
+	$$(STAGE) wavelet$(1) $(BIN)/wavelet $$< -o $$@ $(COMMON) $(WAVELET_OPTS)
+
+$(OUT)/warp$(call suffix,$(1)).exr: $(OUT)/gradient$(call suffix,$(1)).exr $(relax_options) $(BIN)/relax
+	$$(STAGE) relax$(1) $(BIN)/relax $$< -o $$@ $(COMMON) $(RELAX_OPTS)
+
+$(call layout,$(1)): $(call layout,$(shell echo $$(($(1)-1)))) $(OUT)/warp$(call suffix,$(1)).exr $(remap_options) $(BIN)/remap
+	$$(STAGE) remap$(1) $(BIN)/remap $$(word 1,$$^) $$(word 2,$$^) -o $$@ $(COMMON) --report $(OUT)/remap$(1)-report.json $(REMAP_OPTS)
+
+$(OUT)/pass$(1).exr: $(call layout,$(1)) $(bake_options) $(BIN)/bake
+	$$(STAGE) bake-pass$(1) $(BIN)/bake $$< -o $$@ $(COMMON) --effect direct --samples $(SAMPLES) $(BAKE_OPTS)
+endef
+$(foreach k,$(passes),$(eval $(call modification_pass,$(k))))
+
+# The other effect layers are baked once, on the final layout.
+$(OUT)/ao.exr $(OUT)/indirect.exr: $(OUT)/%.exr: $(final_layout) $(bake_options) $(BIN)/bake
+	$(STAGE) bake-$* $(BIN)/bake $< -o $@ $(COMMON) --effect $* --samples $(SAMPLES) $(BAKE_OPTS)
+
+layers := $(final_direct) $(addprefix $(OUT)/,$(addsuffix .exr,$(filter-out direct,$(effects))))
+layer_flags := $(if $(filter direct,$(effects)),--direct $(final_direct)) \
+               $(if $(filter ao,$(effects)),--ao $(OUT)/ao.exr) \
+               $(if $(filter indirect,$(effects)),--indirect $(OUT)/indirect.exr)
+
+$(OUT)/final.exr: $(layers) $(final_layout) $(compose_options) $(BIN)/compose
+	$(STAGE) compose $(BIN)/compose -o $@ $(COMMON) $(layer_flags) --seams $(final_layout) --png $(OUT)/final.png $(COMPOSE_OPTS)
+
+$(OUT)/final.gltf: $(final_layout) $(OUT)/final.exr $(BIN)/compose
+	$(STAGE) attach $(BIN)/compose --attach $(final_layout) --lightmap final.exr --lightmap-png final.png -o $@ $(COMMON)
+
+$(OUT)/pictures.stamp: $(OUT)/final.exr $(OUT)/pass0.exr $(final_layout) $(BIN)/preview
+	$(STAGE) preview $(ROOT)/scripts/pictures $(OUT) $(BIN) $(SCENE) $(final_layout) $(PASSES)
+	@touch $@
+
+$(OUT)/report.json: $(OUT)/final.exr $(OUT)/pass0.exr $(final_direct)
+	$(STAGE) report python3 $(ROOT)/scripts/report.py $(OUT) $(BIN) $(SCENE) $(final_layout) $(final_direct) > $@.tmp && mv $@.tmp $@
