@@ -93,7 +93,13 @@ struct Scene {
 
 /// World-space positions of a mesh (#V×3, metres).
 MatrixX3d world_positions(const Mesh& mesh);
-/// World-space unit normals of a mesh (#V×3); from the faces when the mesh has none.
+/// World-space unit normals of a mesh (#V×3); from the faces when the mesh has none
+/// (area-weighted, front side as world_faces() winds it).
 MatrixX3d world_normals(const Mesh& mesh);
+/// True when to_world mirrors (negative determinant): glTF then swaps the front face.
+bool is_mirrored(const Mesh& mesh);
+/// The faces wound counter-clockwise in world space: F, with two corners swapped
+/// when to_world mirrors (glTF 2.0 §3.7.4: a negative determinant reverses the winding).
+MatrixX3i world_faces(const Mesh& mesh);
 
 }  // namespace lm::scene
