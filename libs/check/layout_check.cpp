@@ -1,0 +1,247 @@
+#include "check/layout_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+
+#include <CGAL/box_intersection_d.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "check/uv_predicates.h"
+#include "core/error.h"
+
+namespace lm::check {
+namespace {
+
+// A triangle's UV bounding box for CGAL's box_intersection_d; `id` is the
+// triangle's index in the flattened layout.
+struct Box {
+  using NT = double;
+  using ID = std::size_t;
+  double lo[2];
+  double hi[2];
+  std::uint32_t index;
+  static int dimension() { return 2; }
+  double min_coord(int d) const { return lo[d]; }
+  double max_coord(int d) const { return hi[d]; }
+  std::size_t id() const { return index; }
+};
+
+// All meshes' triangles in one numbering.
+struct Flat {
+  std::vector<int> mesh_of_first;       // mesh index per used mesh
+  std::vector<std::size_t> first;       // first global triangle of each used mesh, + total
+  std::vector<int> chart;               // global chart per triangle
+  std::vector<UvTriangle> uv;           // per triangle
+  std::vector<char> boundary;           // per triangle: on its chart's boundary
+  std::size_t chart_count = 0;
+
+  std::size_t size() const { return uv.size(); }
+  TriangleRef ref(std::size_t g) const {
+    const auto it = std::upper_bound(first.begin(), first.end(), g) - 1;
+    const auto m = std::size_t(it - first.begin());
+    return TriangleRef{mesh_of_first[m], int(g - *it)};
+  }
+};
+
+void require_valid_indices(const UvMesh& mesh, int index) {
+  const Eigen::Index n = mesh.UV->rows();
+  for (Eigen::Index f = 0; f < mesh.F->rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int v = (*mesh.F)(f, k);
+      if (v < 0 || v >= n) {
+        throw Error("check_layout", "mesh " + std::to_string(index) + " triangle " + std::to_string(f) +
+                                        ": vertex index " + std::to_string(v) + " out of range");
+      }
+    }
+  }
+  if (mesh.charts && mesh.charts->size() != std::size_t(mesh.F->rows())) {
+    throw Error("check_layout", "mesh " + std::to_string(index) + ": chart ids do not match the triangles");
+  }
+}
+
+Flat flatten(const std::vector<UvMesh>& meshes) {
+  Flat flat;
+  std::size_t total = 0;
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    if (!meshes[m].UV || !meshes[m].F) continue;
+    require_valid_indices(meshes[m], int(m));
+    flat.mesh_of_first.push_back(int(m));
+    flat.first.push_back(total);
+    total += std::size_t(meshes[m].F->rows());
+  }
+  flat.first.push_back(total);
+  flat.uv.resize(total);
+  flat.chart.resize(total);
+  flat.boundary.resize(total);
+  for (std::size_t u = 0; u + 1 < flat.first.size(); ++u) {
+    const UvMesh& mesh = meshes[std::size_t(flat.mesh_of_first[u])];
+    const std::vector<int> charts = mesh.charts ? *mesh.charts : connected_charts(*mesh.F, mesh.UV->rows());
+    const std::vector<char> boundary = chart_boundary_triangles(*mesh.F, charts);
+    const std::size_t base = flat.first[u];
+    const std::size_t chart_base = flat.chart_count;
+    tbb::parallel_for(std::size_t(0), std::size_t(mesh.F->rows()), [&](std::size_t f) {
+      for (int k = 0; k < 3; ++k) flat.uv[base + f][std::size_t(k)] = mesh.UV->row((*mesh.F)(Eigen::Index(f), k)).transpose();
+      flat.chart[base + f] = int(chart_base) + charts[f];
+      flat.boundary[base + f] = boundary[f];
+    });
+    flat.chart_count += std::size_t(chart_count(charts));
+  }
+  return flat;
+}
+
+bool is_finite(const UvTriangle& t) {
+  return std::all_of(t.begin(), t.end(), [](const Uv& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); });
+}
+
+bool is_inside_unit_square(const UvTriangle& t) {
+  return std::all_of(t.begin(), t.end(), [](const Uv& p) {
+    return p.x() >= 0.0 && p.x() <= 1.0 && p.y() >= 0.0 && p.y() <= 1.0;
+  });
+}
+
+// Sorted, without repeats: the parallel box pass may report in any order.
+template <class T>
+std::vector<T> gather(tbb::enumerable_thread_specific<std::vector<T>>& parts) {
+  std::vector<T> all;
+  for (auto& part : parts) all.insert(all.end(), part.begin(), part.end());
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  return all;
+}
+
+Box box_of(const UvTriangle& t, std::size_t g, double grow_u, double grow_v) {
+  Box b;
+  b.lo[0] = std::min({t[0].x(), t[1].x(), t[2].x()}) - grow_u;
+  b.hi[0] = std::max({t[0].x(), t[1].x(), t[2].x()}) + grow_u;
+  b.lo[1] = std::min({t[0].y(), t[1].y(), t[2].y()}) - grow_v;
+  b.hi[1] = std::max({t[0].y(), t[1].y(), t[2].y()}) + grow_v;
+  b.index = std::uint32_t(g);
+  return b;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(const Flat& flat,
+                                                                       const std::vector<signed char>& orient) {
+  std::vector<Box> boxes;
+  boxes.reserve(flat.size());
+  for (std::size_t g = 0; g < flat.size(); ++g) {
+    if (orient[g] != 0 && is_finite(flat.uv[g])) boxes.push_back(box_of(flat.uv[g], g, 0.0, 0.0));
+  }
+  tbb::enumerable_thread_specific<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found;
+  CGAL::box_self_intersection_d<CGAL::Parallel_tag>(boxes.begin(), boxes.end(), [&](const Box& a, const Box& b) {
+    if (interiors_overlap(flat.uv[a.index], flat.uv[b.index])) {
+      found.local().emplace_back(std::min(a.index, b.index), std::max(a.index, b.index));
+    }
+  });
+  return gather(found);
+}
+
+struct CloseChart {
+  std::uint32_t a, b;
+  double distance;
+  bool operator<(const CloseChart& o) const { return a != o.a ? a < o.a : b < o.b; }
+  bool operator==(const CloseChart& o) const { return a == o.a && b == o.b; }
+};
+
+std::vector<CloseChart> close_chart_pairs(const Flat& flat, const CheckOptions& options) {
+  const double sx = options.width, sy = options.height;
+  // Boxes grown by half the padding each meet exactly when their gap is below it.
+  const double grow_u = 0.5 * options.padding / sx, grow_v = 0.5 * options.padding / sy;
+  std::vector<Box> boxes;
+  for (std::size_t g = 0; g < flat.size(); ++g) {
+    if (flat.boundary[g] && is_finite(flat.uv[g])) boxes.push_back(box_of(flat.uv[g], g, grow_u, grow_v));
+  }
+  // Warp nodes are float32: a gutter kept at the padding may come out a few
+  // 1e-7 texels short, so distances within kPaddingSlack count as the padding.
+  const double limit = options.padding - kPaddingSlack;
+  tbb::enumerable_thread_specific<std::vector<CloseChart>> found;
+  CGAL::box_self_intersection_d<CGAL::Parallel_tag>(boxes.begin(), boxes.end(), [&](const Box& a, const Box& b) {
+    if (flat.chart[a.index] == flat.chart[b.index]) return;
+    const double d = linf_distance(flat.uv[a.index], flat.uv[b.index], sx, sy);
+    if (d < limit) found.local().push_back(CloseChart{std::min(a.index, b.index), std::max(a.index, b.index), d});
+  });
+  return gather(found);
+}
+
+}  // namespace
+
+CheckReport check_layout(const std::vector<UvMesh>& meshes, const CheckOptions& options) {
+  if (options.padding > 0.0 && (options.width <= 0 || options.height <= 0)) {
+    throw Error("check_layout", "a padding needs the atlas width and height in texels");
+  }
+  const Flat flat = flatten(meshes);
+  CheckReport report;
+  report.triangle_count = flat.size();
+  report.chart_count = flat.chart_count;
+
+  std::vector<signed char> orient(flat.size());
+  std::vector<char> outside(flat.size());
+  tbb::parallel_for(std::size_t(0), flat.size(), [&](std::size_t g) {
+    const bool finite = is_finite(flat.uv[g]);
+    orient[g] = finite ? static_cast<signed char>(orientation(flat.uv[g])) : 0;
+    outside[g] = !finite || !is_inside_unit_square(flat.uv[g]);
+  });
+
+  std::vector<int> positive(flat.chart_count, 0), negative(flat.chart_count, 0);
+  for (std::size_t g = 0; g < flat.size(); ++g) {
+    if (orient[g] > 0) ++positive[std::size_t(flat.chart[g])];
+    if (orient[g] < 0) ++negative[std::size_t(flat.chart[g])];
+  }
+  for (std::size_t g = 0; g < flat.size(); ++g) {
+    const auto c = std::size_t(flat.chart[g]);
+    int expected = options.orientation == Orientation::Clockwise ? -1 : 1;
+    if (options.orientation == Orientation::ChartMajority) expected = negative[c] > positive[c] ? -1 : 1;
+    if (outside[g]) report.outside.push_back(flat.ref(g));
+    if (orient[g] == 0) {
+      report.degenerate.push_back(flat.ref(g));
+    } else if (orient[g] != expected) {
+      report.flipped.push_back(flat.ref(g));
+    }
+  }
+
+  for (const auto& [a, b] : overlapping_pairs(flat, orient)) {
+    report.overlapping.push_back(TrianglePair{flat.ref(a), flat.ref(b)});
+  }
+  if (options.padding > 0.0) {
+    for (const CloseChart& c : close_chart_pairs(flat, options)) {
+      report.too_close.push_back(TrianglePair{flat.ref(c.a), flat.ref(c.b)});
+      if (report.min_chart_distance < 0 || c.distance < report.min_chart_distance) {
+        report.min_chart_distance = c.distance;
+      }
+    }
+  }
+  return report;
+}
+
+namespace {
+
+std::string name(const TriangleRef& t) {
+  return "mesh " + std::to_string(t.mesh) + " triangle " + std::to_string(t.triangle);
+}
+std::string name(const TrianglePair& p) { return name(p.a) + " / " + name(p.b); }
+
+template <class T>
+void describe_kind(std::ostringstream& out, const std::vector<T>& items, const char* what, std::size_t max_listed) {
+  if (items.empty()) return;
+  if (out.tellp() > 0) out << "; ";
+  out << items.size() << " " << what << " (";
+  for (std::size_t i = 0; i < std::min(items.size(), max_listed); ++i) out << (i ? ", " : "") << name(items[i]);
+  if (items.size() > max_listed) out << ", ...";
+  out << ")";
+}
+
+}  // namespace
+
+std::string CheckReport::describe(std::size_t max_listed) const {
+  std::ostringstream out;
+  describe_kind(out, flipped, "flipped UV triangles", max_listed);
+  describe_kind(out, degenerate, "zero-area UV triangles", max_listed);
+  describe_kind(out, outside, "UV triangles outside [0, 1]", max_listed);
+  describe_kind(out, overlapping, "overlapping UV triangle pairs", max_listed);
+  describe_kind(out, too_close, "triangle pairs of different charts closer than the padding", max_listed);
+  return out.tellp() > 0 ? out.str() : std::string("valid");
+}
+
+}  // namespace lm::check

@@ -1,0 +1,37 @@
+// The lightmap layout of a whole scene as the layout check sees it: every
+// receiver mesh's TEXCOORD_1 in the one shared atlas, emitters and meshes
+// without lightmap UVs skipped (their report indices are the scene's mesh
+// indices), padding and resolution from the atlas settings `unwrap` recorded.
+#pragma once
+
+#include <vector>
+
+#include "check/layout_check.h"
+#include "scene/scene.h"
+
+namespace lm::check {
+
+/// Views of the scene's receiver meshes that have lightmap UVs; index i is
+/// scene.meshes[i] (null views for the others). The scene must outlive them.
+inline std::vector<UvMesh> lightmap_layout(const scene::Scene& scene) {
+  std::vector<UvMesh> layout(scene.meshes.size());
+  for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+    const scene::Mesh& mesh = scene.meshes[i];
+    const bool emitter = mesh.material >= 0 && std::size_t(mesh.material) < scene.materials.size() &&
+                         scene.materials[std::size_t(mesh.material)].is_emitter();
+    if (!emitter && mesh.has_lightmap_uvs()) layout[i] = UvMesh{&mesh.UV1, &mesh.F, nullptr};
+  }
+  return layout;
+}
+
+/// Check options from the atlas settings: resolution × resolution texels and
+/// the recorded padding (no gutter test when the resolution is unknown).
+inline CheckOptions atlas_check_options(const scene::AtlasInfo& atlas) {
+  CheckOptions options;
+  options.width = atlas.resolution;
+  options.height = atlas.resolution;
+  options.padding = atlas.resolution > 0 ? atlas.padding : 0;
+  return options;
+}
+
+}  // namespace lm::check
