@@ -1,0 +1,71 @@
+// Seam blending (METHOD.md §1, "smoothing over the 3D model ... so that
+// values agree across UV seams"). A seam is a mesh edge that lies in two
+// charts: the same two world points have two different UV segments. On the
+// surface, the renderer shows the bilinear lookup (CONVENTIONS.md "Lightmap
+// texels") of one segment on one side and of the other segment on the
+// other side (core/bilinear.h); when they differ, the seam shows as a line.
+//
+// find_seams welds the receivers' vertices by world position (a nanoflann
+// k-d tree) and pairs the triangle edges that join the same welded points
+// but carry different lightmap UVs. blend_seams walks every pair in steps
+// of at most half a texel and makes the two bilinear lookups agree: it
+// minimises  Σ_s (bilerp_a(s) − bilerp_b(s))² + Σ_i λ_i (x_i − x⁰_i)²  over
+// the texels x_i of the lookups' footprints by Gauss–Seidel sweeps, with a
+// small λ in the gutter (free texels) and a larger one in the charts, so
+// the fix lands in the gutter where it can (Sylvan, "Removing UV seams",
+// 2016, the same least squares as production bakers).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/image.h"
+#include "scene/scene.h"
+
+namespace lm::compose {
+
+/// One seam: the same mesh edge in two charts. a0 and b0 are the lightmap
+/// UVs of the same world point, a1 and b1 those of the edge's other end.
+struct SeamEdge {
+  Eigen::Vector2d a0, a1;
+  Eigen::Vector2d b0, b1;
+};
+
+/// The seams of the receivers of `scene` (meshes with lightmap UVs).
+/// Vertices closer than `weld_tolerance` × the scene's bounding-box diagonal
+/// count as one world point. Only edges shared by exactly two triangles are
+/// paired (non-manifold edges are skipped). Sorted, so the order depends on
+/// the scene only.
+std::vector<SeamEdge> find_seams(const scene::Scene& scene, double weld_tolerance = 1e-6);
+
+struct SeamOptions {
+  int iterations = 64;          ///< Gauss–Seidel sweeps
+  double step_texels = 0.5;     ///< largest step along an edge, texels
+  double chart_weight = 0.1;    ///< λ of chart texels (A > 0): how firmly they keep their value
+  double gutter_weight = 1e-3;  ///< λ of gutter texels
+};
+
+struct SeamReport {
+  std::size_t edges = 0;          ///< seam edges blended
+  std::size_t samples = 0;        ///< points along them where the two lookups were compared
+  std::size_t texels = 0;         ///< texels the blend may change
+  double mismatch_before = 0.0;   ///< largest |bilerp_a − bilerp_b| over samples and channels
+  double mismatch_after = 0.0;
+};
+
+struct SeamBlend {
+  Image image;
+  SeamReport report;
+};
+
+/// Blends every channel but A of `lightmap` across `seams`; A is copied
+/// unchanged. Deterministic (one fixed sweep order, no threads).
+SeamBlend blend_seams(const Image& lightmap, const std::vector<SeamEdge>& seams, const SeamOptions& options = {});
+
+/// Largest |bilerp_a − bilerp_b| over every seam, every channel but A, at
+/// points at most `step_texels` apart along each edge (ends included).
+double seam_mismatch(const Image& lightmap, const std::vector<SeamEdge>& seams, double step_texels = 0.5);
+
+}  // namespace lm::compose
