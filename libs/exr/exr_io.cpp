@@ -40,6 +40,67 @@ class MemoryStream : public Imf::IStream {
   std::uint64_t position_ = 0;
 };
 
+// OpenEXR 3.1 trusts the sizes a header declares: a corrupt attribute size
+// or data window makes it allocate gigabytes before it notices the file is
+// short. This walks the header(s) first and checks every size against the
+// bytes actually there, and the data window against kMaxDimension.
+class HeaderScan {
+ public:
+  HeaderScan(const std::string& name, const std::string& bytes) : name_(name), bytes_(bytes) {}
+
+  void check() {
+    if (bytes_.size() < 8) throw Error(name_, "truncated EXR header");
+    std::int32_t version;
+    std::memcpy(&version, bytes_.data() + 4, 4);
+    const bool multipart = (version & 0x1000) != 0;
+    position_ = 8;  // past the magic number and the version field
+    do {
+      check_one_header();
+    } while (multipart && peek() != 0);
+  }
+
+ private:
+  char peek() const {
+    if (position_ >= bytes_.size()) throw Error(name_, "truncated EXR header");
+    return bytes_[position_];
+  }
+  std::string read_string() {
+    const std::size_t end = bytes_.find('\0', position_);
+    if (end == std::string::npos || end - position_ > 255) throw Error(name_, "corrupt EXR header");
+    std::string text = bytes_.substr(position_, end - position_);
+    position_ = end + 1;
+    return text;
+  }
+  void check_one_header() {
+    while (peek() != 0) {
+      const std::string attribute = read_string();
+      const std::string type = read_string();
+      if (position_ + 4 > bytes_.size()) throw Error(name_, "truncated EXR header");
+      std::int32_t size;
+      std::memcpy(&size, bytes_.data() + position_, 4);
+      position_ += 4;
+      if (size < 0 || std::size_t(size) > bytes_.size() - position_)
+        throw Error(name_, "corrupt EXR header: attribute " + attribute + " is larger than the file");
+      if (attribute == "dataWindow" && type == "box2i" && size == 16) check_data_window(position_);
+      position_ += std::size_t(size);
+    }
+    ++position_;
+  }
+  void check_data_window(std::size_t at) const {
+    std::int32_t box[4];
+    std::memcpy(box, bytes_.data() + at, 16);
+    const long long width = (long long)box[2] - box[0] + 1, height = (long long)box[3] - box[1] + 1;
+    if (width <= 0 || height <= 0) throw Error(name_, "EXR has an empty data window");
+    if (width > kMaxDimension || height > kMaxDimension)
+      throw Error(name_, "EXR is " + std::to_string(width) + "x" + std::to_string(height) + ", larger than the " +
+                             std::to_string(kMaxDimension) + " texels a side the suite accepts");
+  }
+
+  const std::string& name_;
+  const std::string& bytes_;
+  std::size_t position_ = 0;
+};
+
 Attributes lm_attributes(const Imf::Header& header) {
   Attributes attributes;
   for (auto it = header.begin(); it != header.end(); ++it) {
@@ -119,6 +180,7 @@ ExrFile read_exr(const std::string& path) {
   const std::string name = path == "-" ? "<stdin>" : path;
   if (bytes.size() < 4 || std::memcmp(bytes.data(), "\x76\x2f\x31\x01", 4) != 0)
     throw Error(name, "not an OpenEXR file");
+  HeaderScan(name, bytes).check();
   ExrFile result;
   try {
     MemoryStream stream(name, std::move(bytes));
