@@ -1,0 +1,22 @@
+// A single-channel image of float or double, row-major: the working form of
+// one lightmap channel inside lm::wavelet.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace lm::wavelet {
+
+template <class T>
+struct Plane {
+  int width = 0;
+  int height = 0;
+  std::vector<T> texels;  ///< width × height values, row-major (texel (x, y) at y*width + x)
+
+  Plane() = default;
+  Plane(int w, int h, T fill = T(0)) : width(w), height(h), texels(std::size_t(w) * std::size_t(h), fill) {}
+  T& at(int x, int y) { return texels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
+  T at(int x, int y) const { return texels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
+};
+
+}  // namespace lm::wavelet
