@@ -1,0 +1,94 @@
+// The ray-tracing kernel of the suite: one Embree 3 scene holding every
+// triangle in world space (STYLE.md §1: only this library includes
+// embree3/rtcore.h). Built with robust flags and high quality, queried for
+// closest hits, single occlusion rays and coherent streams of occlusion
+// rays. Ray offsets are scaled to the scene (ray_offset()), so a 1 mm scene
+// and a 10 km scene both trace without acne or leaks.
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace lm::trace {
+
+using Vector3f = Eigen::Vector3f;
+using Vector3d = Eigen::Vector3d;
+
+/// A ray: origin (metres), unit direction, and the parametric interval [tnear, tfar].
+struct Ray {
+  Vector3d origin{0, 0, 0};
+  Vector3d direction{0, 0, 1};
+  double tnear = 0.0;
+  double tfar = std::numeric_limits<double>::infinity();
+};
+
+/// The closest hit of a ray; `found` is false for a miss.
+struct Hit {
+  bool found = false;
+  double t = 0.0;           ///< distance along the ray, metres
+  int primitive = -1;       ///< row of F given to the scene
+  double u = 0.0, v = 0.0;  ///< barycentrics of vertices 1 and 2
+};
+
+/// An occlusion ray laid out exactly as Embree's RTCRay, so that streams of
+/// them go to rtcOccluded1M without copying. After tracing, a blocked ray
+/// has tfar = -inf (is_blocked()).
+struct alignas(16) OcclusionRay {
+  float org_x = 0, org_y = 0, org_z = 0, tnear = 0;
+  float dir_x = 0, dir_y = 0, dir_z = 1, time = 0;
+  float tfar = std::numeric_limits<float>::infinity();
+  unsigned mask = 0xffffffffu, id = 0, flags = 0;
+};
+
+inline bool is_blocked(const OcclusionRay& ray) { return ray.tfar < 0.0f; }
+
+/// An occlusion ray from `origin` along unit `direction` over [0, tfar].
+OcclusionRay occlusion_ray(const Vector3d& origin, const Vector3d& direction, double tfar);
+
+/// World-space triangles in one Embree scene. Not copyable; thread-safe for
+/// queries once constructed.
+class TraceScene {
+ public:
+  using Positions = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  using Triangles = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+  /// `V`: #V×3 world positions (metres); `F`: #F×3 vertex indices, the hit's
+  /// primitive id is the row of F. Throws lm::Error when Embree fails
+  /// (the message of its error function) or an index is out of range.
+  TraceScene(const Positions& V, const Triangles& F);
+  ~TraceScene();
+  TraceScene(const TraceScene&) = delete;
+  TraceScene& operator=(const TraceScene&) = delete;
+
+  Hit intersect(const Ray& ray) const;
+  bool occluded(const Ray& ray) const;
+  /// Traces `count` occlusion rays in one stream (rtcOccluded1M); `coherent`
+  /// tells Embree the rays share origins or directions (a tile towards one light).
+  void occluded(OcclusionRay* rays, std::size_t count, bool coherent) const;
+
+  /// Offset (metres) to move a ray origin off a surface and to shorten a ray
+  /// that ends on one: a fixed fraction of the scene's size and distance from
+  /// the origin, far above float rounding at any scale.
+  double ray_offset() const { return offset_; }
+  /// Length of the bounding-box diagonal, metres.
+  double diagonal() const { return diagonal_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  double offset_ = 0.0;
+  double diagonal_ = 0.0;
+};
+
+/// Moves a point off a surface with unit geometric normal `ng`, to the side
+/// that `direction` leaves towards, by `offset` metres.
+inline Vector3d offset_origin(const Vector3d& p, const Vector3d& ng, const Vector3d& direction,
+                              double offset) {
+  return ng.dot(direction) >= 0.0 ? Vector3d(p + offset * ng) : Vector3d(p - offset * ng);
+}
+
+}  // namespace lm::trace
