@@ -1,0 +1,183 @@
+// End-to-end runs of `compose` on small real EXR layers in a scratch folder.
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "../tool_runner.h"
+#include "exr/exr_io.h"
+#include "compose/seams.h"
+#include "compose/testing/unwrapped_cube.h"
+#include "exr/png_io.h"
+#include "scene/scene_io.h"
+
+namespace lm {
+namespace {
+
+namespace fs = std::filesystem;
+using test::expect_one_line_error;
+using test::run;
+
+constexpr int kSize = 12;
+
+// A 12×12 layer: a chart in columns and rows 3..8, `value` (+ x/10 in R) there, gutter black.
+Image layer_image(float value, int size = kSize) {
+  Image image(size, size, lightmap_channels(), 0.0f);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x)
+      if (x >= 3 && x <= 8 && y >= 3 && y <= 8) {
+        image.at(0, x, y) = value + x / 10.0f;
+        image.at(1, x, y) = value;
+        image.at(2, x, y) = value;
+        image.at(3, x, y) = 1.0f;
+      }
+  return image;
+}
+
+std::string write_layer(const fs::path& dir, const std::string& name, const Image& image) {
+  const std::string path = (dir / (name + ".exr")).string();
+  exr::write_exr(path, image);
+  return path;
+}
+
+// Channel `name` at texel (x, y): EXR files list channels alphabetically, so look them up by name.
+float texel(const Image& image, const char* name, int x, int y) {
+  return image.channel(name).texels[image.offset(x, y)];
+}
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+TEST(ComposeCli, DefaultFormulaHalfOutputWithProvenanceAndTwoTexelGutter) {
+  const fs::path dir = test::scratch_dir();
+  const std::string d = write_layer(dir, "direct", layer_image(100)), i = write_layer(dir, "indirect", layer_image(20)),
+                    a = write_layer(dir, "ao", layer_image(0.5f));
+  const fs::path out = dir / "final.exr";
+  const test::ToolRun r = run("compose", "--direct " + d + " --indirect " + i + " --ao " + a + " -o " + quoted(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const exr::ExrFile file = exr::read_exr(out.string());
+  EXPECT_EQ(file.attributes.at("tool"), "compose");
+  EXPECT_EQ(file.attributes.at("compose:expression"), "((direct + indirect) * ao)");
+  EXPECT_EQ(file.attributes.at("compose:dilate"), "2");
+  EXPECT_EQ(file.attributes.count("input:" + a), 1u);
+  const Image& image = file.image;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      const bool is_chart = x >= 3 && x <= 8 && y >= 3 && y <= 8;
+      const int distance = std::max({3 - x, x - 8, 3 - y, y - 8, 0});
+      EXPECT_EQ(texel(image, "A", x, y), is_chart ? 1.0f : 0.0f);
+      if (is_chart) {
+        const double expected = (100 + x / 10.0 + 20 + x / 10.0) * (0.5 + x / 10.0);
+        EXPECT_NEAR(texel(image, "R", x, y), expected, expected * 1e-3) << x << "," << y;  // half: 11-bit mantissa
+        EXPECT_NEAR(texel(image, "G", x, y), 60.0, 0.06);
+      } else {
+        EXPECT_EQ(texel(image, "G", x, y) != 0.0f, distance <= 2) << x << "," << y;
+      }
+    }
+}
+
+TEST(ComposeCli, ExpressionFloatOutputAndPngPreview) {
+  const fs::path dir = test::scratch_dir();
+  const std::string d = write_layer(dir, "direct", layer_image(0.125f));
+  const fs::path out = dir / "final.exr", png = dir / "final.png";
+  const test::ToolRun r = run("compose", "--direct " + d + " --expr '2 * direct' --dilate 0 --pixel-type float -o " +
+                                             quoted(out) + " --png " + quoted(png) + " --exposure 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Image image = exr::read_exr(out.string()).image;
+  EXPECT_FLOAT_EQ(texel(image, "G", 4, 4), 0.25f);
+  EXPECT_EQ(texel(image, "G", 2, 4), 0.0f);  // no dilation
+  const Image preview = exr::read_png(png.string());
+  // G = sRGB(0.25 × 2^1) = 0.7354 → 188 / 255.
+  EXPECT_NEAR(texel(preview, "G", 4, 4) * 255.0, 1.055 * std::pow(0.5, 1 / 2.4) * 255.0 - 0.055 * 255.0, 0.51);
+  EXPECT_EQ(texel(preview, "G", 0, 0), 0.0f);
+}
+
+TEST(ComposeCli, SeamsOfAnUnwrappedCubeVanishAndDilationDefaultsToTheScenePadding) {
+  const fs::path dir = test::scratch_dir();
+  compose::fixture::UnwrappedCube cube = compose::fixture::unwrapped_cube();
+  cube.scene.atlas = {compose::fixture::kWidth, 4, 12.0};  // resolution, padding, texels per metre
+  const std::string gltf = (dir / "cube.gltf").string();
+  scene::write_scene(gltf, cube.scene);
+  const std::string d = write_layer(dir, "direct", compose::fixture::cube_lightmap(cube));
+  const fs::path plain = dir / "plain.exr", blended = dir / "blended.exr";
+  ASSERT_EQ(run("compose", "--direct " + d + " -o " + quoted(plain)).exit_code, 0);
+  const test::ToolRun r = run("compose", "--direct " + d + " --seams " + gltf + " -o " + quoted(blended));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+
+  const std::vector<compose::SeamEdge> seams = compose::find_seams(scene::read_scene(gltf));
+  ASSERT_EQ(seams.size(), 12u);
+  const exr::ExrFile file = exr::read_exr(blended.string());
+  EXPECT_EQ(file.attributes.at("compose:dilate"), "4");
+  EXPECT_EQ(file.attributes.at("compose:seam_edges"), "12");
+  // Channels come back in EXR (alphabetical) order: put R, G, B first for the fixture's check.
+  auto rgb = [](const Image& image) {
+    Image out(image.width, image.height, {"R", "G", "B"});
+    for (const char* c : {"R", "G", "B"}) out.channel(c).texels = image.channel(c).texels;
+    return out;
+  };
+  EXPECT_GT(compose::fixture::surface_mismatch(rgb(exr::read_exr(plain.string()).image), seams, 97), 1.0);
+  // 0.02 from the blend (libs/compose seams_test) plus half rounding: 2^-8 relative on values up to 12.
+  EXPECT_LT(compose::fixture::surface_mismatch(rgb(file.image), seams, 97), 0.02 + 2 * 12.0 / 256);
+}
+
+TEST(ComposeCli, MismatchedSizeIsOneLineNamingTheFileAndLeavesNoOutput) {
+  const fs::path dir = test::scratch_dir();
+  const std::string d = write_layer(dir, "direct", layer_image(1)), a = write_layer(dir, "ao", layer_image(1, 16));
+  const fs::path out = dir / "final.exr";
+  const test::ToolRun r = run("compose", "--direct " + d + " --ao " + a + " -o " + quoted(out));
+  expect_one_line_error(r, a);
+  EXPECT_NE(r.err.find("16x16 texels"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(ComposeCli, MismatchedCoverageIsOneLineNamingTheFileAndLeavesNoOutput) {
+  const fs::path dir = test::scratch_dir();
+  Image ao = layer_image(1);
+  ao.at(3, 0, 0) = 1.0f;
+  const std::string d = write_layer(dir, "direct", layer_image(1)), a = write_layer(dir, "ao", ao);
+  const fs::path out = dir / "final.exr";
+  const test::ToolRun r = run("compose", "--direct " + d + " --ao " + a + " -o " + quoted(out));
+  expect_one_line_error(r, a);
+  EXPECT_NE(r.err.find("coverage"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(ComposeCli, MissingChannelMissingFileAndBadExpressionAreOneLineErrors) {
+  const fs::path dir = test::scratch_dir();
+  Image rgb = layer_image(1);
+  rgb.channels.pop_back();  // no A
+  const std::string d = write_layer(dir, "direct", rgb), ok = write_layer(dir, "ok", layer_image(1));
+  const fs::path out = dir / "final.exr";
+  expect_one_line_error(run("compose", "--direct " + d + " -o " + quoted(out)), d);
+  const std::string missing = (dir / "missing.exr").string();
+  expect_one_line_error(run("compose", "--direct " + missing + " -o " + quoted(out)), missing);
+  expect_one_line_error(run("compose", "--direct " + ok + " --expr 'direct * (ao' -o " + quoted(out)), "--expr");
+  expect_one_line_error(run("compose", "--direct " + ok + " --expr 'direct * ao' -o " + quoted(out)), "\"ao\"");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(ComposeCli, FailedPreviewLeavesNoOutputEither) {
+  const fs::path dir = test::scratch_dir();
+  const std::string d = write_layer(dir, "direct", layer_image(1));
+  const fs::path out = dir / "final.exr", png = dir / "no-such-folder" / "final.png";
+  expect_one_line_error(run("compose", "--direct " + d + " -o " + quoted(out) + " --png " + quoted(png)), png.string());
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(ComposeCli, CommandLineMistakesExitTwo) {
+  const fs::path dir = test::scratch_dir();
+  const std::string d = write_layer(dir, "direct", layer_image(1));
+  const fs::path out = dir / "final.exr";
+  EXPECT_EQ(run("compose", "-o " + quoted(out)).exit_code, 2);  // no layer
+  EXPECT_EQ(run("compose", "--direct " + d + " --filter blur -o " + quoted(out)).exit_code, 2);
+  EXPECT_EQ(run("compose", "--direct " + d + " --exposure 2 -o " + quoted(out)).exit_code, 2);  // needs --png
+  EXPECT_FALSE(fs::exists(out));
+  const test::ToolRun help = run("compose", "--help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("--seams"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lm

@@ -1,0 +1,126 @@
+// compose: combine effect layers into the final lightmap, fill the gutter,
+// blend UV seams, smooth, and write a half EXR plus an sRGB PNG preview.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/run_tool.h"
+#include "compose/dilate.h"
+#include "compose/layers.h"
+#include "compose/preview.h"
+#include "compose/seams.h"
+#include "compose/smooth.h"
+#include "exr/exr_io.h"
+#include "exr/png_io.h"
+#include "scene/scene_io.h"
+
+namespace {
+
+struct Args {
+  std::string output, direct, indirect, ao, expression, seams, png, filter = "none", pixel_type = "half";
+  int dilate = -1;  // -1: the scene's padding with --seams, else 2
+  double exposure = 0.0;
+  lm::compose::SeamOptions seam;
+};
+
+std::vector<lm::compose::Layer> read_layers(const Args& args) {
+  std::vector<lm::compose::Layer> layers;
+  for (const auto& [name, path] : {std::pair{"direct", args.direct}, {"indirect", args.indirect}, {"ao", args.ao}})
+    if (!path.empty()) layers.push_back({name, path, lm::exr::read_exr(path).image});
+  return layers;
+}
+
+void run_compose(const Args& args) {
+  using namespace lm::compose;
+  const std::vector<Layer> layers = read_layers(args);
+  std::vector<std::string> names, inputs;
+  for (const Layer& layer : layers) names.push_back(layer.name), inputs.push_back(layer.path);
+  const std::string text = args.expression.empty() ? default_expression(names) : args.expression;
+  const Expression expression = Expression::parse(text, names);
+  for (const std::string& name : names)
+    if (std::find(expression.names().begin(), expression.names().end(), name) == expression.names().end())
+      lm::cli::warn("layer \"" + name + "\" is not used by --expr \"" + text + "\"");
+
+  const Filter filter = args.filter == "box" ? Filter::Box : args.filter == "bilinear" ? Filter::Bilinear : Filter::None;
+  lm::Image image = smooth(combine_layers(layers, expression), filter);
+
+  lm::scene::Scene scene;
+  if (!args.seams.empty()) {
+    scene = lm::scene::read_scene(args.seams);
+    inputs.push_back(args.seams);
+    if (scene.atlas.resolution > 0 && (scene.atlas.resolution != image.width || scene.atlas.resolution != image.height))
+      lm::cli::warn(args.seams + ": atlas resolution " + std::to_string(scene.atlas.resolution) + " but the layers are " +
+                    std::to_string(image.width) + "x" + std::to_string(image.height));
+  }
+  const int padding = scene.atlas.padding > 0 ? scene.atlas.padding : 2;
+  const int dilation = args.dilate >= 0 ? args.dilate : padding;
+  image = dilate(image, dilation);
+
+  lm::exr::Attributes attributes = lm::cli::provenance("compose", inputs);
+  attributes["compose:expression"] = expression.to_string();
+  attributes["compose:filter"] = filter_name(filter);
+  attributes["compose:dilate"] = std::to_string(dilation);
+  if (!args.seams.empty()) {
+    const std::vector<SeamEdge> seams = find_seams(scene);
+    const SeamBlend blend = blend_seams(image, seams, args.seam);
+    image = blend.image;
+    char mismatch[64];
+    std::snprintf(mismatch, sizeof mismatch, "%.6g -> %.6g", blend.report.mismatch_before, blend.report.mismatch_after);
+    attributes["compose:seam_edges"] = std::to_string(blend.report.edges);
+    attributes["compose:seam_mismatch"] = mismatch;
+    if (seams.empty()) lm::cli::warn(args.seams + ": no UV seams found (nothing to blend)");
+  }
+
+  const bool is_half = args.pixel_type == "half";
+  if (is_half)
+    if (const std::size_t clamped = clamp_to_half_range(image))
+      lm::cli::warn(std::to_string(clamped) + " texel values above the half-float range were clamped to 65504");
+  lm::exr::write_exr(args.output, image, attributes, is_half ? lm::exr::PixelType::Half : lm::exr::PixelType::Float);
+  if (args.png.empty()) return;
+  try {
+    lm::exr::write_png(args.png, preview_image(image, args.exposure));
+  } catch (...) {
+    if (args.output != "-") std::remove(args.output.c_str());  // a failed run leaves no output behind
+    throw;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Combine baked effect layers into a final lightmap: gutter fill, seam blending, smoothing, "
+               "half EXR and PNG preview.\n"
+               "Example: compose --direct pass1.exr --ao ao.exr --seams adaptive.gltf -o final.exr "
+               "--png final.png --exposure -4"};
+  Args args;
+  app.add_option("-o,--output", args.output, "Final lightmap EXR (R, G, B lux, A coverage)")->required();
+  app.add_option("--direct", args.direct, "Direct irradiance layer (EXR, lux)");
+  app.add_option("--indirect", args.indirect, "Indirect irradiance layer (EXR, lux)");
+  app.add_option("--ao", args.ao, "Ambient occlusion layer (EXR, unoccluded fraction in [0, 1])");
+  app.add_option("--expr", args.expression,
+                 "Formula over the layer names: + - * / ( ) numbers; x/0 = 0 "
+                 "(default: (direct + indirect) * ao, without the layers not given)");
+  app.add_option("--dilate", args.dilate, "Gutter fill, texels (default: the scene's padding with --seams, else 2)")
+      ->check(CLI::Range(0, 4096));
+  app.add_option("--seams", args.seams, "Scene (glTF) whose UV seams to blend");
+  app.add_option("--seam-iterations", args.seam.iterations, "Gauss-Seidel sweeps of the seam blend")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--filter", args.filter, "Smoothing inside the charts")
+      ->check(CLI::IsMember({"none", "bilinear", "box"}))
+      ->capture_default_str();
+  app.add_option("--pixel-type", args.pixel_type, "Output texel type")
+      ->check(CLI::IsMember({"half", "float"}))
+      ->capture_default_str();
+  auto* png = app.add_option("--png", args.png, "8-bit sRGB preview PNG");
+  app.add_option("--exposure", args.exposure, "Preview exposure, EV (value x 2^EV before sRGB)")
+      ->needs(png)
+      ->capture_default_str();
+  app.callback([&] {
+    if (args.direct.empty() && args.indirect.empty() && args.ao.empty())
+      throw CLI::ValidationError("give at least one layer: --direct, --indirect or --ao");
+  });
+  return lm::cli::run_tool(app, argc, argv, [&] { run_compose(args); });
+}
