@@ -1,0 +1,35 @@
+// Pictures of a scene lit by its lightmap, the way a game engine shows it:
+// primary rays (Embree, through lm::trace), the hit's TEXCOORD_1, a bilinear
+// lightmap lookup, radiance albedo × E / π, tone mapping. Used to compare
+// the standard and adaptive layouts at the same texel budget.
+#pragma once
+
+#include "core/image.h"
+#include "render/camera.h"
+#include "scene/scene.h"
+
+namespace lm::render {
+
+struct RenderOptions {
+  bool texel_grid = false;    ///< darken texel borders, to show where texels lie on the surface
+  int samples_per_side = 2;   ///< stratified primary rays per pixel side
+};
+
+/// Linear radiance (R, G, B in nits) of `scene` seen by `camera`, each
+/// receiver lit by `lightmap` (R, G, B irradiance in lux) through its
+/// TEXCOORD_1; emitters show their own radiance, the background is black.
+/// Throws lm::Error when the lightmap lacks R, G or B.
+Image render_radiance(const scene::Scene& scene, const Image& lightmap, const Camera& camera,
+                      const RenderOptions& options = {});
+
+/// The scale that maps the 99th percentile of luminance to 0.9, times 2^ev
+/// (so two pictures tone-mapped with one scale compare honestly).
+double auto_exposure_scale(const Image& radiance, double ev = 0.0);
+
+/// Display image: radiance × scale, sRGB-encoded, in [0, 1].
+Image tone_map(const Image& radiance, double scale);
+
+/// `left` and `right` next to each other with a `gap`-pixel black bar.
+Image side_by_side(const Image& left, const Image& right, int gap = 8);
+
+}  // namespace lm::render

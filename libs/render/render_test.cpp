@@ -1,0 +1,117 @@
+#include "render/render.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "render/layout_picture.h"
+
+namespace lm::render {
+namespace {
+
+// A 2 m × 2 m floor at y = 0 facing up (+Y), TEXCOORD_1 = ((x + 1) / 2, (z + 1) / 2).
+scene::Scene floor_scene(double albedo) {
+  scene::Scene scene;
+  scene::Mesh floor;
+  floor.V.resize(4, 3);
+  floor.V << -1, 0, -1, 1, 0, -1, 1, 0, 1, -1, 0, 1;
+  floor.UV1.resize(4, 2);
+  floor.UV1 << 0, 0, 1, 0, 1, 1, 0, 1;
+  floor.F.resize(2, 3);
+  floor.F << 0, 2, 1, 0, 3, 2;  // counter-clockwise seen from +Y
+  floor.material = 0;
+  scene::Material material;
+  material.albedo = Eigen::Vector3d::Constant(albedo);
+  scene.materials.push_back(material);
+  scene.meshes.push_back(floor);
+  return scene;
+}
+
+Camera top_down(int size) {
+  Camera camera;
+  camera.eye = {0, 3, 0};
+  camera.target = {0, 0, 0};
+  camera.up = {0, 0, -1};
+  camera.fov_y_degrees = 30;
+  camera.width = camera.height = size;
+  return camera;
+}
+
+Image constant_lightmap(float lux) {
+  Image lightmap(8, 8, {"R", "G", "B", "A"}, lux);
+  return lightmap;
+}
+
+TEST(Render, RadianceIsAlbedoTimesIrradianceOverPi) {
+  const Image radiance = render_radiance(floor_scene(0.5), constant_lightmap(100.0f), top_down(32));
+  // A Lambertian surface of albedo rho under irradiance E has radiance rho E / pi (CONVENTIONS.md).
+  EXPECT_NEAR(radiance.at(0, 16, 16), 0.5 * 100.0 / M_PI, 1e-4);
+}
+
+TEST(Render, LightmapUIncreasesWithWorldX) {
+  Image lightmap = constant_lightmap(0.0f);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 4; x < 8; ++x)
+      for (int c = 0; c < 3; ++c) lightmap.at(c, x, y) = 200.0f;
+  // Looking down with -Z up on screen, +X world is to the right of the picture.
+  const Image radiance = render_radiance(floor_scene(1.0), lightmap, top_down(32));
+  EXPECT_LT(radiance.at(0, 4, 16), 1e-6);
+  EXPECT_NEAR(radiance.at(0, 28, 16), 200.0 / M_PI, 1e-3);
+}
+
+TEST(Render, MissesAreBlack) {
+  Camera camera = top_down(16);
+  camera.target = {0, 3, -10};  // looking at the horizon, away from the floor
+  camera.up = {0, 1, 0};
+  const Image radiance = render_radiance(floor_scene(1.0), constant_lightmap(1.0f), camera);
+  EXPECT_EQ(radiance.at(1, 8, 2), 0.0f);
+}
+
+TEST(Render, TexelGridDarkensTexelBorders) {
+  RenderOptions options;
+  options.texel_grid = true;
+  options.samples_per_side = 1;
+  const Image plain = render_radiance(floor_scene(1.0), constant_lightmap(10.0f), top_down(256));
+  const Image grid = render_radiance(floor_scene(1.0), constant_lightmap(10.0f), top_down(256), options);
+  int darker = 0;
+  for (std::size_t i = 0; i < grid.texel_count(); ++i) darker += grid.channels[0].texels[i] < plain.channels[0].texels[i];
+  EXPECT_GT(darker, 256 * 2);        // the lines of an 8×8 grid are visible ...
+  EXPECT_LT(darker, 256 * 256 / 2);  // ... and do not cover the picture
+}
+
+TEST(Render, AutoExposureMapsThe99thPercentileTo09) {
+  Image radiance(10, 10, {"R", "G", "B"}, 2.0f);
+  EXPECT_NEAR(auto_exposure_scale(radiance), 0.45, 1e-6);
+  EXPECT_NEAR(auto_exposure_scale(radiance, 1.0), 0.9, 1e-6);
+}
+
+TEST(Render, SideBySidePutsTheSecondPictureRightOfTheGap) {
+  const Image both = side_by_side(Image(3, 2, {"R", "G", "B"}, 0.2f), Image(4, 5, {"R", "G", "B"}, 0.7f), 2);
+  EXPECT_EQ(both.width, 9);
+  EXPECT_EQ(both.height, 5);
+  EXPECT_FLOAT_EQ(both.at(0, 0, 0), 0.2f);
+  EXPECT_FLOAT_EQ(both.at(0, 3, 0), 0.0f);
+  EXPECT_FLOAT_EQ(both.at(0, 5, 4), 0.7f);
+}
+
+TEST(Camera, MalformedCameraIsAnError) {
+  EXPECT_THROW(parse_camera("1,2,3", Camera{}), Error);
+  EXPECT_THROW(parse_camera("1,2,x,0,0,0", Camera{}), Error);
+  EXPECT_THROW(parse_camera("1,1,1,1,1,1", Camera{}), Error);
+  EXPECT_EQ(parse_camera("1,2,3,0,0,0,60", Camera{}).fov_y_degrees, 60.0);
+}
+
+TEST(LayoutPicture, ChartsAreColouredAndUnusedSpaceIsBlack) {
+  scene::Scene scene = floor_scene(1.0);
+  scene.meshes[0].UV1 *= 0.5;  // the chart covers the top-left quarter
+  LayoutPictureOptions options;
+  options.size = 64;
+  const Image picture = layout_picture(scene, nullptr, options);
+  EXPECT_GT(picture.at(0, 10, 10), 0.3f);
+  EXPECT_EQ(picture.at(0, 50, 50), 0.0f);
+  EXPECT_EQ(picture.at(1, 10, 50), 0.0f);
+}
+
+}  // namespace
+}  // namespace lm::render
