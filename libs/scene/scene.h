@@ -84,6 +84,9 @@ struct Scene {
   std::vector<PunctualLight> lights;
   AtlasInfo atlas;
   std::shared_ptr<const GltfDocument> gltf;  ///< null for non-glTF sources
+  /// What the reader skipped, one line each (e.g. a primitive that is not
+  /// TRIANGLES); tools print them as warnings.
+  std::vector<std::string> warnings;
 
   /// The material of a mesh (a default white one for material -1).
   const Material& material_of(const Mesh& mesh) const;

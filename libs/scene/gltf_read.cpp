@@ -1,0 +1,383 @@
+// glTF 2.0 reading: tinygltf parses and validates the file and loads its
+// buffers and images; the scene graph is walked here, applying every node
+// transform, and the raw JSON is kept for lossless writing (gltf_write.cpp).
+#include <tiny_gltf.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "core/error.h"
+#include "scene/gltf_accessor.h"
+#include "scene/gltf_document.h"
+
+namespace lm::scene {
+namespace {
+
+// Decoded images are only needed for the mean of base colour textures; a
+// texture that cannot be decoded must not stop the scene from loading.
+bool load_image_leniently(tinygltf::Image* image, int index, std::string* err, std::string* warn, int width,
+                          int height, const unsigned char* bytes, int size, void* user) {
+  std::string ignored;
+  if (!tinygltf::LoadImageData(image, index, &ignored, warn, width, height, bytes, size, user)) image->image.clear();
+  (void)err;
+  return true;
+}
+
+std::string first_line(const std::string& text) {
+  std::string line = text.substr(0, text.find('\n'));
+  return line.empty() ? "cannot parse" : line;
+}
+
+struct Reader {
+  const std::string& path;
+  const tinygltf::Model& model;
+  Scene& scene;
+  GltfDocument& doc;
+
+  [[noreturn]] void fail(const std::string& problem) const { throw Error(path, problem); }
+
+  // The accessor's elements as rows of doubles (normalised integers decoded), sparse substitution applied.
+  Eigen::MatrixXd accessor(int index, const std::string& what) const {
+    if (index < 0 || index >= static_cast<int>(model.accessors.size()))
+      fail(what + ": accessor " + std::to_string(index) + " does not exist");
+    const tinygltf::Accessor& a = model.accessors[static_cast<size_t>(index)];
+    const int components = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
+    const int size = gltf::component_size(a.componentType);
+    if (components <= 0 || size == 0) fail(what + ": accessor " + std::to_string(index) + " has an unsupported type");
+    const auto count = static_cast<Eigen::Index>(a.count);
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(count, components);
+    if (a.bufferView >= 0) {
+      const unsigned char* data = view_data(a.bufferView, a.byteOffset, a.ByteStride(model.bufferViews[static_cast<size_t>(a.bufferView)]),
+                                            a.count, static_cast<size_t>(components * size), what);
+      const int stride = a.ByteStride(model.bufferViews[static_cast<size_t>(a.bufferView)]);
+      for (Eigen::Index i = 0; i < count; ++i)
+        for (int c = 0; c < components; ++c)
+          out(i, c) = gltf::decode(data + i * stride + c * size, a.componentType, a.normalized);
+    }
+    if (a.sparse.isSparse) apply_sparse(a, components, size, out, what);
+    return out;
+  }
+
+  const unsigned char* view_data(int view_index, size_t offset, int stride, size_t count, size_t element,
+                                 const std::string& what) const {
+    if (view_index >= static_cast<int>(model.bufferViews.size()) || stride <= 0)
+      fail(what + ": bufferView " + std::to_string(view_index) + " does not exist");
+    const tinygltf::BufferView& view = model.bufferViews[static_cast<size_t>(view_index)];
+    if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size()))
+      fail(what + ": bufferView " + std::to_string(view_index) + " names no buffer");
+    const auto& buffer = model.buffers[static_cast<size_t>(view.buffer)].data;
+    const size_t end = count == 0 ? offset : offset + static_cast<size_t>(stride) * (count - 1) + element;
+    if (end > view.byteLength || view.byteOffset + view.byteLength > buffer.size())
+      fail(what + ": data runs past the end of its buffer (truncated file?)");
+    return buffer.data() + view.byteOffset + offset;
+  }
+
+  void apply_sparse(const tinygltf::Accessor& a, int components, int size, Eigen::MatrixXd& out,
+                    const std::string& what) const {
+    const auto n = static_cast<size_t>(a.sparse.count);
+    const int index_type = a.sparse.indices.componentType;
+    const int index_size = gltf::component_size(index_type);
+    const unsigned char* indices = view_data(a.sparse.indices.bufferView, static_cast<size_t>(a.sparse.indices.byteOffset),
+                                             index_size, n, static_cast<size_t>(index_size), what);
+    const unsigned char* values = view_data(a.sparse.values.bufferView, static_cast<size_t>(a.sparse.values.byteOffset),
+                                            components * size, n, static_cast<size_t>(components * size), what);
+    for (size_t k = 0; k < n; ++k) {
+      const auto row = static_cast<Eigen::Index>(gltf::decode(indices + k * static_cast<size_t>(index_size), index_type, false));
+      if (row < 0 || row >= out.rows()) fail(what + ": sparse index out of range");
+      for (int c = 0; c < components; ++c)
+        out(row, c) = gltf::decode(values + (k * static_cast<size_t>(components) + static_cast<size_t>(c)) * static_cast<size_t>(size),
+                                   a.componentType, a.normalized);
+    }
+  }
+
+  Eigen::Affine3d local_transform(const tinygltf::Node& node) const {
+    Eigen::Affine3d t = Eigen::Affine3d::Identity();
+    if (node.matrix.size() == 16) {
+      Eigen::Matrix4d m;
+      for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) m(r, c) = node.matrix[static_cast<size_t>(4 * c + r)];  // column-major
+      t.matrix() = m;
+      return t;
+    }
+    if (node.translation.size() == 3) t.translate(Eigen::Vector3d(node.translation[0], node.translation[1], node.translation[2]));
+    if (node.rotation.size() == 4)
+      t.rotate(Eigen::Quaterniond(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]).normalized());
+    if (node.scale.size() == 3) t.scale(Eigen::Vector3d(node.scale[0], node.scale[1], node.scale[2]));
+    return t;
+  }
+
+  // Mean linear colour of a base colour texture (sRGB-encoded, glTF §3.9.2), if decodable.
+  std::optional<Eigen::Vector3d> texture_mean(int texture) {
+    if (texture < 0 || texture >= static_cast<int>(model.textures.size())) return std::nullopt;
+    const int source = model.textures[static_cast<size_t>(texture)].source;
+    if (source < 0 || source >= static_cast<int>(model.images.size())) return std::nullopt;
+    const tinygltf::Image& image = model.images[static_cast<size_t>(source)];
+    const size_t pixels = static_cast<size_t>(std::max(0, image.width)) * static_cast<size_t>(std::max(0, image.height));
+    const int bytes = image.bits == 16 ? 2 : 1;
+    if (pixels == 0 || image.component < 3 || (image.bits != 8 && image.bits != 16) ||
+        image.image.size() < pixels * static_cast<size_t>(image.component * bytes))
+      return std::nullopt;
+    const double max_value = image.bits == 16 ? 65535.0 : 255.0;
+    auto to_linear = [](double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); };
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (size_t p = 0; p < pixels; ++p)
+      for (int c = 0; c < 3; ++c) {
+        const unsigned char* q = image.image.data() + (p * static_cast<size_t>(image.component) + static_cast<size_t>(c)) * static_cast<size_t>(bytes);
+        const double v = bytes == 2 ? static_cast<double>(q[0] | (q[1] << 8)) : q[0];
+        sum[c] += to_linear(v / max_value);
+      }
+    return sum / static_cast<double>(pixels);
+  }
+
+  void read_materials() {
+    const Json& materials = doc.json.value("materials", Json::array());
+    for (size_t i = 0; i < model.materials.size(); ++i) {
+      const tinygltf::Material& m = model.materials[i];
+      Material out;
+      out.name = m.name;
+      const auto& base = m.pbrMetallicRoughness.baseColorFactor;
+      if (base.size() >= 3) out.albedo = Eigen::Vector3d(base[0], base[1], base[2]);
+      if (const auto mean = texture_mean(m.pbrMetallicRoughness.baseColorTexture.index)) out.albedo = out.albedo.cwiseProduct(*mean);
+      double strength = 1.0;
+      if (i < materials.size()) {
+        const Json& ext = materials[i].value("extensions", Json::object());
+        if (ext.contains("KHR_materials_emissive_strength"))
+          strength = ext["KHR_materials_emissive_strength"].value("emissiveStrength", 1.0);
+      }
+      if (m.emissiveFactor.size() == 3)
+        out.emission = strength * Eigen::Vector3d(m.emissiveFactor[0], m.emissiveFactor[1], m.emissiveFactor[2]);
+      out.double_sided = m.doubleSided;
+      scene.materials.push_back(out);
+    }
+  }
+
+  std::string mesh_label(const tinygltf::Mesh& mesh, const tinygltf::Node& node, int index) const {
+    if (!mesh.name.empty()) return mesh.name;
+    if (!node.name.empty()) return node.name;
+    return "mesh " + std::to_string(index);
+  }
+
+  void read_primitive(int node_index, int mesh_index, int primitive_index, const Eigen::Affine3d& to_world) {
+    const tinygltf::Node& node = model.nodes[static_cast<size_t>(node_index)];
+    const tinygltf::Mesh& gmesh = model.meshes[static_cast<size_t>(mesh_index)];
+    const tinygltf::Primitive& p = gmesh.primitives[static_cast<size_t>(primitive_index)];
+    const std::string label = "mesh \"" + mesh_label(gmesh, node, mesh_index) + "\"";
+    const int mode = p.mode < 0 ? gltf::kTriangles : p.mode;
+    if (mode != gltf::kTriangles) {
+      scene.warnings.push_back(label + " primitive " + std::to_string(primitive_index) + ": mode " + std::to_string(mode) +
+                               " is not TRIANGLES, skipped");
+      return;
+    }
+    if (!p.attributes.count("POSITION")) {
+      scene.warnings.push_back(label + " primitive " + std::to_string(primitive_index) + ": no POSITION, skipped");
+      return;
+    }
+    Mesh mesh;
+    mesh.name = mesh_label(gmesh, node, mesh_index);
+    mesh.to_world = to_world;
+    mesh.material = p.material;
+    mesh.gltf_node = node_index;
+    mesh.gltf_mesh = mesh_index;
+    mesh.gltf_primitive = primitive_index;
+    for (const auto& [name, index] : p.attributes) {
+      Eigen::MatrixXd values = accessor(index, label + " " + name);
+      auto check_shape = [&](int columns) {
+        if (values.cols() != columns) fail(label + ": " + name + " has " + std::to_string(values.cols()) + " components");
+      };
+      if (name == "POSITION") {
+        check_shape(3);
+        mesh.V = values;
+      } else if (name == "NORMAL") {
+        check_shape(3);
+        mesh.N = values;
+      } else if (name == "TEXCOORD_0") {
+        check_shape(2);
+        mesh.UV0 = values;
+      } else if (name == "TEXCOORD_1") {
+        check_shape(2);
+        mesh.UV1 = values;
+      } else {
+        mesh.other_attributes[name] = std::move(values);
+      }
+    }
+    const Eigen::Index n = mesh.V.rows();
+    auto check_rows = [&](Eigen::Index rows, const std::string& name) {
+      if (rows != 0 && rows != n)
+        fail(label + ": " + name + " has " + std::to_string(rows) + " values for " + std::to_string(n) + " vertices");
+    };
+    check_rows(mesh.N.rows(), "NORMAL");
+    check_rows(mesh.UV0.rows(), "TEXCOORD_0");
+    check_rows(mesh.UV1.rows(), "TEXCOORD_1");
+    for (const auto& [name, values] : mesh.other_attributes) check_rows(values.rows(), name);
+    check_positions(mesh.V, label);
+    read_indices(p, n, label, mesh);
+    doc.read_primitives.insert({node_index, mesh_index, primitive_index});
+    scene.meshes.push_back(std::move(mesh));
+  }
+
+  void check_positions(const MatrixX3d& V, const std::string& label) const {
+    Eigen::Index nan = 0, infinite = 0;
+    for (Eigen::Index v = 0; v < V.rows(); ++v) {
+      if (V.row(v).array().isNaN().any()) ++nan;
+      else if (!V.row(v).array().isFinite().all()) ++infinite;
+    }
+    if (nan > 0) fail(label + ": " + std::to_string(nan) + " vertices have NaN positions");
+    if (infinite > 0) fail(label + ": " + std::to_string(infinite) + " vertices have infinite positions");
+  }
+
+  void read_indices(const tinygltf::Primitive& p, Eigen::Index n, const std::string& label, Mesh& mesh) const {
+    Eigen::VectorXd indices;
+    if (p.indices >= 0) {
+      const Eigen::MatrixXd values = accessor(p.indices, label + " indices");
+      if (values.cols() != 1) fail(label + ": indices are not scalars");
+      indices = values.col(0);
+    } else {
+      indices = Eigen::VectorXd::LinSpaced(n, 0, static_cast<double>(n - 1));
+    }
+    if (indices.size() % 3 != 0)
+      fail(label + ": " + std::to_string(indices.size()) + " indices do not make whole triangles");
+    Eigen::Index bad = 0;
+    double first_bad = 0;
+    for (Eigen::Index i = 0; i < indices.size(); ++i)
+      if (indices[i] >= static_cast<double>(n)) {
+        if (bad++ == 0) first_bad = indices[i];
+      }
+    if (bad > 0)
+      fail(label + ": " + std::to_string(bad) + " indices out of range (index " + std::to_string(static_cast<long long>(first_bad)) +
+           ", " + std::to_string(n) + " vertices)");
+    mesh.F.resize(indices.size() / 3, 3);
+    for (Eigen::Index i = 0; i < indices.size(); ++i) mesh.F(i / 3, i % 3) = static_cast<int>(indices[i]);
+  }
+
+  void read_light(int node_index, const Eigen::Affine3d& to_world) {
+    const Json& node = doc.json.at("nodes").at(static_cast<size_t>(node_index));
+    if (!node.contains("extensions") || !node["extensions"].contains("KHR_lights_punctual")) return;
+    const int index = node["extensions"]["KHR_lights_punctual"].value("light", -1);
+    const Json lights = doc.json.value("extensions", Json::object())
+                            .value("KHR_lights_punctual", Json::object())
+                            .value("lights", Json::array());
+    if (index < 0 || index >= static_cast<int>(lights.size()))
+      fail("node " + std::to_string(node_index) + ": KHR_lights_punctual light " + std::to_string(index) + " does not exist");
+    const Json& l = lights[static_cast<size_t>(index)];
+    PunctualLight light;
+    light.name = l.value("name", "");
+    const std::string type = l.value("type", "");
+    if (type == "point") light.type = LightType::Point;
+    else if (type == "spot") light.type = LightType::Spot;
+    else if (type == "directional") light.type = LightType::Directional;
+    else fail("light " + std::to_string(index) + ": unknown type \"" + type + "\"");
+    if (l.contains("color") && l["color"].size() == 3)
+      light.color = Eigen::Vector3d(l["color"][0].get<double>(), l["color"][1].get<double>(), l["color"][2].get<double>());
+    light.intensity = l.value("intensity", 1.0);
+    light.range = l.value("range", 0.0);
+    if (l.contains("spot")) {
+      light.inner_cone_angle = l["spot"].value("innerConeAngle", 0.0);
+      light.outer_cone_angle = l["spot"].value("outerConeAngle", 0.7853981633974483);
+    }
+    light.position = to_world.translation();
+    light.direction = (to_world.linear() * Eigen::Vector3d(0, 0, -1)).normalized();
+    scene.lights.push_back(light);
+  }
+
+  void visit(int node_index, const Eigen::Affine3d& parent, int depth) {
+    if (node_index < 0 || node_index >= static_cast<int>(model.nodes.size()))
+      fail("node " + std::to_string(node_index) + " does not exist");
+    if (depth > static_cast<int>(model.nodes.size())) fail("the node hierarchy has a cycle");
+    const tinygltf::Node& node = model.nodes[static_cast<size_t>(node_index)];
+    const Eigen::Affine3d to_world = parent * local_transform(node);
+    doc.read_nodes.insert(node_index);
+    if (node.mesh >= 0) {
+      if (node.mesh >= static_cast<int>(model.meshes.size())) fail("node " + std::to_string(node_index) + ": mesh does not exist");
+      const auto& primitives = model.meshes[static_cast<size_t>(node.mesh)].primitives;
+      for (size_t p = 0; p < primitives.size(); ++p) read_primitive(node_index, node.mesh, static_cast<int>(p), to_world);
+    }
+    read_light(node_index, to_world);
+    for (const int child : node.children) visit(child, to_world, depth + 1);
+  }
+
+  std::vector<int> root_nodes() const {
+    if (!model.scenes.empty()) {
+      const int s = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size()) ? model.defaultScene : 0;
+      return model.scenes[static_cast<size_t>(s)].nodes;
+    }
+    // No scene: every node that is nobody's child is a root.
+    std::vector<bool> is_child(model.nodes.size(), false);
+    for (const auto& node : model.nodes)
+      for (const int c : node.children)
+        if (c >= 0 && c < static_cast<int>(is_child.size())) is_child[static_cast<size_t>(c)] = true;
+    std::vector<int> roots;
+    for (size_t n = 0; n < is_child.size(); ++n)
+      if (!is_child[n]) roots.push_back(static_cast<int>(n));
+    return roots;
+  }
+
+  void read_atlas() {
+    const Json lightmap = doc.json.value("asset", Json::object()).value("extras", Json::object()).value("lightmap", Json::object());
+    if (!lightmap.is_object()) return;
+    scene.atlas.resolution = lightmap.value("resolution", 0);
+    scene.atlas.padding = lightmap.value("padding", 0);
+    scene.atlas.texels_per_unit = lightmap.value("texels_per_unit", 0.0);
+  }
+};
+
+bool is_glb(const std::string& bytes) { return bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0; }
+
+// The JSON chunk of a .glb (glTF 2.0 §4.4), for keeping the document as written.
+std::string glb_json_chunk(const std::string& path, const std::string& bytes) {
+  if (bytes.size() < 20) throw Error(path, "truncated .glb header");
+  uint32_t length = 0, chunk_type = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);
+  std::memcpy(&chunk_type, bytes.data() + 16, 4);
+  if (chunk_type != 0x4E4F534Au || 20 + static_cast<size_t>(length) > bytes.size())
+    throw Error(path, "malformed .glb: bad JSON chunk");
+  return bytes.substr(20, length);
+}
+
+}  // namespace
+
+Scene read_gltf(const std::string& path, const std::string& bytes) {
+  const bool binary = is_glb(bytes);
+  auto doc = std::make_shared<GltfDocument>();
+  doc->base_dir = path == "-" ? std::string(".") : std::filesystem::path(path).parent_path().string();
+  if (doc->base_dir.empty()) doc->base_dir = ".";
+  try {
+    doc->json = Json::parse(binary ? glb_json_chunk(path, bytes) : bytes);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(path, std::string("malformed glTF JSON: ") + e.what());
+  }
+  if (!doc->json.is_object()) throw Error(path, "malformed glTF: the top level is not a JSON object");
+
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(load_image_leniently, nullptr);
+  std::string err, warn;
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                                       static_cast<unsigned>(bytes.size()), doc->base_dir)
+                         : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()),
+                                                      doc->base_dir);
+  if (!ok) throw Error(path, "malformed glTF: " + first_line(err));
+
+  Scene scene;
+  scene.source_path = path;
+  Reader reader{path, model, scene, *doc};
+  reader.read_materials();
+  for (const int root : reader.root_nodes()) reader.visit(root, Eigen::Affine3d::Identity(), 0);
+  reader.read_atlas();
+
+  Eigen::Index triangles = 0;
+  for (const Mesh& mesh : scene.meshes) triangles += mesh.triangle_count();
+  if (triangles == 0) throw Error(path, "empty scene: no triangles");
+
+  doc->read_materials = scene.materials;
+  doc->read_light_count = scene.lights.size();
+  for (auto& buffer : model.buffers) doc->buffers.emplace_back(buffer.data.begin(), buffer.data.end());
+  scene.gltf = doc;
+  return scene;
+}
+
+}  // namespace lm::scene

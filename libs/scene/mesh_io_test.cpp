@@ -1,0 +1,156 @@
+// OBJ, PLY, OFF, STL, OM through OpenMesh, on the shared real-world meshes
+// (triangle counts checked against a direct count of the OBJ face lines).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "scene/scene_io.h"
+
+namespace lm::scene {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kMeshes = LM_SHARED_MESHES;
+
+// Triangles an OBJ makes when each n-gon becomes n - 2 triangles, counted from its "f" lines.
+long obj_triangle_count(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  long triangles = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("f ", 0) != 0) continue;
+    std::istringstream corners(line.substr(2));
+    std::string corner;
+    long n = 0;
+    while (corners >> corner) ++n;
+    triangles += n - 2;
+  }
+  return triangles;
+}
+
+long triangle_count(const Scene& scene) {
+  long t = 0;
+  for (const Mesh& mesh : scene.meshes) t += mesh.triangle_count();
+  return t;
+}
+
+class MeshIo : public ::testing::Test {
+ protected:
+  fs::path dir;
+  void SetUp() override {
+    dir = fs::temp_directory_path() / ("lm_mesh_io_test_" + std::to_string(::getpid()) + "_" +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+};
+
+TEST_F(MeshIo, EverySharedObjLoadsWithAllItsTriangles) {
+  if (!fs::is_directory(kMeshes)) GTEST_SKIP() << "shared meshes not found at " << kMeshes;
+  int loaded = 0;
+  for (const auto& entry : fs::directory_iterator(kMeshes)) {
+    if (entry.path().extension() != ".obj") continue;
+    const Scene scene = read_scene(entry.path().string());
+    EXPECT_EQ(triangle_count(scene), obj_triangle_count(entry.path())) << entry.path();
+    for (const Mesh& mesh : scene.meshes) EXPECT_TRUE(mesh.V.allFinite());
+    ++loaded;
+  }
+  EXPECT_GT(loaded, 0);
+}
+
+TEST_F(MeshIo, BeastPolygonsAreTriangulatedWithoutFlips) {
+  const fs::path beast = kMeshes / "beast.obj";
+  if (!fs::exists(beast)) GTEST_SKIP() << "shared mesh beast.obj not found at " << kMeshes;
+  const Scene scene = read_scene(beast.string());
+  const Mesh& mesh = scene.meshes[0];
+  EXPECT_EQ(mesh.triangle_count(), obj_triangle_count(beast));
+  ASSERT_TRUE(mesh.has_lightmap_uvs());  // the OBJ's vt set
+  // No degenerate (zero-area) triangles from the triangulation.
+  long degenerate = 0;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+    if ((b - a).cross(c - a).norm() == 0) ++degenerate;
+  }
+  EXPECT_EQ(degenerate, 0);
+}
+
+TEST_F(MeshIo, PlyOffStlOmObjRoundTripsKeepTheTriangles) {
+  const fs::path cow = kMeshes / "spot.obj";
+  if (!fs::exists(cow)) GTEST_SKIP() << "shared mesh spot.obj not found at " << kMeshes;
+  const Scene scene = read_scene(cow.string());
+  for (const char* ext : {".obj", ".ply", ".off", ".stl", ".om", ".glb"}) {
+    const std::string path = (dir / (std::string("out") + ext)).string();
+    write_scene(path, scene);
+    const Scene again = read_scene(path);
+    EXPECT_EQ(triangle_count(again), triangle_count(scene)) << ext;
+    const Mesh &a = scene.meshes[0], &b = again.meshes[0];
+    // STL stores floats; the others keep the doubles read from the OBJ.
+    const double tolerance = std::string(ext) == ".stl" || std::string(ext) == ".glb" ? 1e-6 : 0.0;
+    Eigen::Vector3d lo_a = a.V.colwise().minCoeff(), lo_b = b.V.colwise().minCoeff();
+    EXPECT_LE((lo_a - lo_b).norm(), tolerance) << ext;
+  }
+  // OBJ keeps the lightmap UVs (vt) exactly.
+  write_scene((dir / "uv.obj").string(), scene);
+  const Scene uv = read_scene((dir / "uv.obj").string());
+  ASSERT_TRUE(uv.meshes[0].has_lightmap_uvs());
+  EXPECT_EQ(uv.meshes[0].vertex_count(), scene.meshes[0].vertex_count());
+  EXPECT_EQ(uv.meshes[0].UV1, scene.meshes[0].UV1);
+  // Same order, same positions (OpenMesh parses OBJ numbers in float: 17 digits of a float come back).
+  EXPECT_LE((uv.meshes[0].V - scene.meshes[0].V).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+TEST_F(MeshIo, ObjQuadAndPentagonTriangulateAndUvSeamsSplitVertices) {
+  std::ofstream(dir / "shapes.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 3 0 0\nv 3 1 0\nv 2.5 0.2 0\nv 2 1 0\n"
+                                       "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\n"
+                                       "f 1/1 2/2 3/3 4/4\n"
+                                       "f 2/5 5/1 9/4 3/3\n"          // vertex 2 with a second vt: split
+                                       "f 5/1 6/2 7/3 8/5 9/4\n";     // concave pentagon
+  const Scene scene = read_scene((dir / "shapes.obj").string());
+  const Mesh& mesh = scene.meshes[0];
+  EXPECT_EQ(mesh.triangle_count(), 2 + 2 + 3);
+  EXPECT_EQ(mesh.vertex_count(), 10);  // nine positions, vertex 2 twice
+  // Ear clipping keeps every triangle of the concave pentagon counter-clockwise; a fan from
+  // its first corner would flip one. Their areas add up to the shoelace area, 0.6.
+  double area = 0;
+  for (Eigen::Index f = 4; f < 7; ++f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+    const double signed_area = 0.5 * (b - a).cross(c - a).z();
+    EXPECT_GT(signed_area, 0.0) << "triangle " << f;
+    area += signed_area;
+  }
+  // OpenMesh parses OBJ coordinates as float: 0.2 is off by ~1e-9.
+  EXPECT_NEAR(area, 0.6, 1e-6);
+}
+
+TEST_F(MeshIo, BadMeshFilesThrowNamingTheFile) {
+  const std::string missing = (dir / "missing.obj").string();
+  EXPECT_THROW(
+      {
+        try {
+          (void)read_scene(missing);
+        } catch (const lm::Error& e) {
+          EXPECT_EQ(std::string(e.what()).rfind(missing + ": ", 0), 0u);
+          throw;
+        }
+      },
+      lm::Error);
+  // OpenMesh's OBJ parser stops at "nan", so the face is lost: still an error, naming the file.
+  std::ofstream(dir / "nan.obj") << "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n";
+  try {
+    (void)read_scene((dir / "nan.obj").string());
+    ADD_FAILURE() << "NaN accepted";
+  } catch (const lm::Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind((dir / "nan.obj").string() + ": ", 0), 0u) << e.what();
+  }
+  std::ofstream(dir / "empty.off") << "OFF\n0 0 0\n";
+  EXPECT_THROW((void)read_scene((dir / "empty.off").string()), lm::Error);
+  EXPECT_THROW((void)read_scene((dir / "scene.xyz").string()), lm::Error);
+}
+
+}  // namespace
+}  // namespace lm::scene

@@ -1,0 +1,51 @@
+#include "scene/scene_io.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/atomic_write.h"
+#include "core/error.h"
+#include "scene/gltf_document.h"
+#include "scene/mesh_io.h"
+
+namespace lm::scene {
+namespace {
+
+enum class Format { Gltf, Glb, OpenMesh };
+
+Format format_of(const std::string& path) {
+  if (path == "-") return Format::Glb;
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".gltf") return Format::Gltf;
+  if (ext == ".glb") return Format::Glb;
+  if (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl" || ext == ".om") return Format::OpenMesh;
+  throw Error(path, "unknown scene format \"" + ext + "\" (expected .gltf, .glb, .obj, .ply, .off, .stl or .om)");
+}
+
+}  // namespace
+
+Scene read_scene(const std::string& path) {
+  if (format_of(path) == Format::OpenMesh) return read_openmesh_file(path);
+  return read_gltf(path, read_file_bytes(path));
+}
+
+void write_scene(const std::string& path, const Scene& scene) {
+  const Format format = format_of(path);
+  write_atomically(path, [&](const std::string& temporary) {
+    if (format == Format::OpenMesh) {
+      write_openmesh_file(temporary, scene, path);
+      return;
+    }
+    const std::filesystem::path target = path == "-" ? std::filesystem::current_path() : std::filesystem::path(path);
+    std::string out_dir = path == "-" ? target.string() : target.parent_path().string();
+    if (out_dir.empty()) out_dir = ".";
+    const std::string bytes = gltf_bytes(scene, format == Format::Glb, out_dir);
+    std::ofstream out(temporary, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) throw Error(path, "cannot write");
+  });
+}
+
+}  // namespace lm::scene
