@@ -1,0 +1,221 @@
+#include "bake/bake.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#if defined(__SSE__)
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+#endif
+
+#include "bake/ao.h"
+#include "bake/direct.h"
+#include "bake/indirect.h"
+#include "bake/rasterize.h"
+#include "bake/validity.h"
+#include "core/error.h"
+#include "core/random.h"
+
+namespace lm::bake {
+
+namespace {
+
+constexpr std::uint64_t kKeysPerTexel = 128;  // 0..63 supersamples, 64.. fallback positions
+constexpr int kFallbackGrid = 3;
+
+// Flush denormals to zero while a tile runs (Embree's advice for speed);
+// the same mode for every tile keeps results independent of the thread.
+class DenormalsOff {
+ public:
+#if defined(__SSE__)
+  DenormalsOff() : saved_(_mm_getcsr()) {
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  }
+  ~DenormalsOff() { _mm_setcsr(saved_); }
+
+ private:
+  unsigned saved_;
+#endif
+};
+
+struct TilePoints {
+  std::vector<SurfacePoint> points;
+  std::vector<std::uint64_t> keys;
+  std::vector<int> owner;  ///< texel of each point
+};
+
+// Fallback positions inside a texel, the centre first, then outwards.
+std::vector<Eigen::Vector2d> fallback_offsets() {
+  std::vector<Eigen::Vector2d> offsets;
+  for (int j = 0; j < kFallbackGrid; ++j) {
+    for (int i = 0; i < kFallbackGrid; ++i) offsets.emplace_back((i + 0.5) / kFallbackGrid, (j + 0.5) / kFallbackGrid);
+  }
+  std::stable_sort(offsets.begin(), offsets.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - Eigen::Vector2d(0.5, 0.5)).squaredNorm() < (b - Eigen::Vector2d(0.5, 0.5)).squaredNorm();
+  });
+  return offsets;
+}
+
+// The valid sample points of one texel; false when it has none.
+bool texel_points(const BakeScene& scene, const TexelCover& cover, const BakeOptions& options, int x, int y,
+                  TilePoints& out, BakeStats& stats) {
+  const int texel = y * cover.width + x;
+  const ValidityOptions validity{options.validity_rays, 0.5};
+  const int K = options.supersample;
+  Rng jitter(options.seed, std::uint64_t(texel));
+  bool any = false;
+  auto try_point = [&](const Eigen::Vector2d& offset, std::uint64_t sub) {
+    const Eigen::Vector2d uv((x + offset.x()) / cover.width, (y + offset.y()) / cover.height);
+    const SurfacePoint sp = surface_point(scene.geometry, cover, texel, uv);
+    const std::uint64_t key = std::uint64_t(texel) * kKeysPerTexel + sub;
+    if (sp.triangle < 0 ||
+        !is_valid_point(*scene.trace, scene.geometry, sp, validity, options.seed, key, stats.rays_validity)) {
+      return false;
+    }
+    out.points.push_back(sp);
+    out.keys.push_back(key);
+    out.owner.push_back(texel);
+    any = true;
+    return true;
+  };
+  for (int sy = 0; sy < K; ++sy) {
+    for (int sx = 0; sx < K; ++sx) {
+      // K = 1 bakes the texel centre itself; K > 1 jitters within each stratum.
+      const double jx = K == 1 ? 0.5 : jitter.uniform(), jy = K == 1 ? 0.5 : jitter.uniform();
+      try_point({(sx + jx) / K, (sy + jy) / K}, std::uint64_t(sy * K + sx));
+    }
+  }
+  if (any) return true;
+  static const std::vector<Eigen::Vector2d> fallbacks = fallback_offsets();
+  for (std::size_t f = 0; f < fallbacks.size(); ++f) {
+    if (try_point(fallbacks[f], 64 + f)) return true;
+  }
+  return false;
+}
+
+std::vector<Vector3d> integrate(const BakeScene& scene, const BakeOptions& options, const TilePoints& tile,
+                                BakeStats& stats) {
+  switch (options.effect) {
+    case Effect::Direct: {
+      DirectStats direct;
+      auto E = direct_irradiance(scene.lights, *scene.trace, tile.points, tile.keys, options.seed,
+                                 {options.samples, options.early_exit_samples}, direct);
+      stats.rays_shadow += direct.rays;
+      stats.early_exits += direct.early_exits;
+      stats.penumbra_points += direct.penumbra_points;
+      return E;
+    }
+    case Effect::Ao: {
+      const auto ao = ambient_occlusion(*scene.trace, tile.points, tile.keys, options.seed,
+                                        {options.samples, options.ao_distance}, stats.rays_ao);
+      std::vector<Vector3d> E;
+      for (double a : ao) E.emplace_back(a, a, a);
+      return E;
+    }
+    case Effect::Indirect:
+      return indirect_irradiance(scene.geometry, scene.lights, *scene.trace, tile.points, tile.keys, options.seed,
+                                 {options.samples, options.bounces}, stats.rays_indirect);
+  }
+  return {};
+}
+
+void bake_tile(const BakeScene& scene, const TexelCover& cover, const BakeOptions& options, int tx, int ty,
+               Image& lightmap, std::vector<char>& invalid, BakeStats& stats) {
+  const DenormalsOff denormals_off;
+  const int x0 = tx * options.tile_size, y0 = ty * options.tile_size;
+  const int x1 = std::min(cover.width, x0 + options.tile_size), y1 = std::min(cover.height, y0 + options.tile_size);
+  TilePoints tile;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      if (!cover.is_covered(y * cover.width + x)) continue;
+      ++stats.texels_covered;
+      lightmap.at(3, x, y) = 1.0f;
+      if (!texel_points(scene, cover, options, x, y, tile, stats)) {
+        invalid[lightmap.offset(x, y)] = 1;
+        ++stats.texels_invalid;
+      }
+    }
+  }
+  if (tile.points.empty()) return;
+  stats.sample_points += tile.points.size();
+  const std::vector<Vector3d> E = integrate(scene, options, tile, stats);
+  // Points of a texel are consecutive: average them in order.
+  for (std::size_t begin = 0; begin < E.size();) {
+    std::size_t end = begin;
+    Vector3d sum = Vector3d::Zero();
+    while (end < E.size() && tile.owner[end] == tile.owner[begin]) sum += E[end++];
+    const Vector3d mean = sum / double(end - begin);
+    const auto texel = std::size_t(tile.owner[begin]);
+    for (int c = 0; c < 3; ++c) lightmap.channels[std::size_t(c)].texels[texel] = float(mean[c]);
+    begin = end;
+  }
+}
+
+}  // namespace
+
+void BakeStats::add(const BakeStats& o) {
+  texels_covered += o.texels_covered;
+  texels_invalid += o.texels_invalid;
+  texels_filled += o.texels_filled;
+  sample_points += o.sample_points;
+  rays_validity += o.rays_validity;
+  rays_shadow += o.rays_shadow;
+  rays_ao += o.rays_ao;
+  rays_indirect += o.rays_indirect;
+  early_exits += o.early_exits;
+  penumbra_points += o.penumbra_points;
+}
+
+BakeScene prepare(const lm::scene::Scene& scene, const std::string& path) {
+  BakeScene out;
+  out.geometry = flatten_scene(scene, path);
+  out.lights = collect_lights(scene, out.geometry);
+  const Geometry& g = out.geometry;
+  lm::trace::TraceScene::Positions V(Eigen::Index(g.P.size()), 3);
+  for (std::size_t i = 0; i < g.P.size(); ++i) V.row(Eigen::Index(i)) = g.P[i].cast<float>().transpose();
+  lm::trace::TraceScene::Triangles F(Eigen::Index(g.F.size()), 3);
+  for (std::size_t i = 0; i < g.F.size(); ++i) F.row(Eigen::Index(i)) = g.F[i].transpose();
+  out.trace = std::make_unique<lm::trace::TraceScene>(V, F);
+  return out;
+}
+
+void check_options(const BakeOptions& o, const std::string& path) {
+  if (o.resolution < 1 || o.resolution > kMaxResolution) {
+    throw Error(path, "resolution " + std::to_string(o.resolution) + " is out of range [1, " +
+                          std::to_string(kMaxResolution) + "]");
+  }
+  if (o.samples < 1 || o.samples > (1 << 20)) throw Error(path, "samples must be in [1, 1048576]");
+  if (o.supersample < 1 || o.supersample > kMaxSupersample) throw Error(path, "supersample must be in [1, 8]");
+  if (o.bounces < 1 || o.bounces > 64) throw Error(path, "bounces must be in [1, 64]");
+  if (!std::isfinite(o.ao_distance) || o.ao_distance < 0) throw Error(path, "ao-distance must be finite and >= 0");
+  if (o.tile_size < 1) throw Error(path, "tile size must be >= 1");
+}
+
+BakeResult bake(const BakeScene& scene, const BakeOptions& options, const std::string& path) {
+  check_options(options, path);
+  const auto start = std::chrono::steady_clock::now();
+  const int W = options.resolution, H = options.resolution;
+  const TexelCover cover = rasterize(scene.geometry, W, H);
+  BakeResult result;
+  result.lightmap = Image(W, H, lightmap_channels(), 0.0f);
+  std::vector<char> invalid(std::size_t(W) * std::size_t(H), 0);
+  const int tiles_x = (W + options.tile_size - 1) / options.tile_size;
+  const int tiles_y = (H + options.tile_size - 1) / options.tile_size;
+  std::vector<BakeStats> tile_stats(std::size_t(tiles_x) * std::size_t(tiles_y));
+  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& r) {
+    for (int t = r.begin(); t != r.end(); ++t) {
+      bake_tile(scene, cover, options, t % tiles_x, t / tiles_x, result.lightmap, invalid,
+                tile_stats[std::size_t(t)]);
+    }
+  });
+  for (const BakeStats& s : tile_stats) result.stats.add(s);
+  result.stats.texels_filled = std::uint64_t(fill_invalid(result.lightmap, invalid, options.fill_rings));
+  result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace lm::bake

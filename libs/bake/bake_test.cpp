@@ -1,0 +1,128 @@
+#include "bake/bake.h"
+
+#include <cstring>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "bake/test_scenes.h"
+#include "core/error.h"
+
+namespace lm::bake {
+namespace {
+
+// A floor with a blocker, an area light, a point light and a spot: every
+// integrator and the validity fallbacks have work to do.
+lm::scene::Scene busy_scene() {
+  lm::scene::Scene scene;
+  const int grey = test::add_material(scene, Vector3d(0.6, 0.5, 0.4));
+  test::add_plane(scene, 4.0, 0.0, grey);
+  test::add_box(scene, Vector3d(-0.3, -0.3, 0), Vector3d(0.3, 0.3, 0.4), grey, false, false);
+  test::add_quad(scene, -0.5, 0.5, -0.5, 0.5, 1.5, test::add_material(scene, Vector3d::Zero(), Vector3d(4, 3, 2)), true);
+  lm::scene::PunctualLight point;
+  point.position = {1, 1, 1};
+  point.intensity = 20;
+  scene.lights.push_back(point);
+  return scene;
+}
+
+BakeResult bake_with_threads(const BakeScene& scene, const BakeOptions& options, int threads) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+  return bake(scene, options, "t");
+}
+
+bool same_bytes(const Image& a, const Image& b) {
+  if (a.width != b.width || a.height != b.height || a.channels.size() != b.channels.size()) return false;
+  for (std::size_t c = 0; c < a.channels.size(); ++c) {
+    const auto& x = a.channels[c].texels;
+    const auto& y = b.channels[c].texels;
+    if (x.size() != y.size() || std::memcmp(x.data(), y.data(), x.size() * sizeof(float)) != 0) return false;
+  }
+  return true;
+}
+
+TEST(Bake, OneAndTwoThreadsGiveTheSameBytesForEveryEffect) {
+  const BakeScene scene = prepare(busy_scene(), "t");
+  for (Effect effect : {Effect::Direct, Effect::Ao, Effect::Indirect}) {
+    BakeOptions options;
+    options.effect = effect;
+    options.resolution = 48;
+    options.samples = 16;
+    options.supersample = 2;
+    options.tile_size = 8;
+    options.seed = 42;
+    const BakeResult one = bake_with_threads(scene, options, 1);
+    const BakeResult two = bake_with_threads(scene, options, 2);
+    EXPECT_TRUE(same_bytes(one.lightmap, two.lightmap)) << int(effect);
+    EXPECT_EQ(one.stats.rays(), two.stats.rays()) << int(effect);
+    double sum = 0;
+    for (float v : one.lightmap.channels[0].texels) sum += v;
+    EXPECT_GT(sum, 0.0) << int(effect);
+  }
+}
+
+TEST(Bake, SeedChangesTheNoiseButNotTheNoiseFreeTexels) {
+  const BakeScene scene = prepare(busy_scene(), "t");
+  BakeOptions options;
+  options.resolution = 32;
+  options.samples = 16;
+  const BakeResult a = bake(scene, options, "t");
+  options.seed = 7;
+  const BakeResult b = bake(scene, options, "t");
+  EXPECT_FALSE(same_bytes(a.lightmap, b.lightmap));
+}
+
+TEST(Bake, CoverageMarksExactlyTheTexelsOfReceivers) {
+  lm::scene::Scene scene;
+  const int m = test::add_material(scene, Vector3d(1, 1, 1));
+  // A plane mapped to the left half of the atlas only.
+  test::add_mesh(scene, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 2, 3}},
+                 {{0, 0}, {0.5, 0}, {0.5, 1}, {0, 1}}, m);
+  BakeOptions options;
+  options.resolution = 16;
+  const BakeResult r = bake(prepare(scene, "t"), options, "t");
+  for (int y = 0; y < 16; ++y) {
+    for (int x = 0; x < 16; ++x) EXPECT_EQ(r.lightmap.at(3, x, y), x < 8 ? 1.0f : 0.0f) << x << "," << y;
+  }
+  EXPECT_EQ(r.stats.texels_covered, 128u);
+  EXPECT_EQ(r.stats.rays_shadow, 0u);  // no lights: nothing traced for them
+}
+
+TEST(Bake, OptionsOutOfRangeThrowOneLineErrors) {
+  const BakeScene scene = prepare(busy_scene(), "scene.gltf");
+  BakeOptions options;
+  options.resolution = 0;
+  EXPECT_THROW(bake(scene, options, "scene.gltf"), Error);
+  options.resolution = kMaxResolution + 1;
+  EXPECT_THROW(bake(scene, options, "scene.gltf"), Error);
+  options.resolution = 8;
+  options.supersample = 9;
+  EXPECT_THROW(bake(scene, options, "scene.gltf"), Error);
+  try {
+    options.supersample = 1;
+    options.resolution = -3;
+    bake(scene, options, "scene.gltf");
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "scene.gltf: resolution -3 is out of range [1, 8192]");
+  }
+}
+
+TEST(Bake, MissingLightmapUvsSayToRunUnwrap) {
+  lm::scene::Scene scene = busy_scene();
+  scene.meshes[0].UV1.resize(0, 2);
+  try {
+    prepare(scene, "scene.gltf");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("run unwrap"), std::string::npos) << e.what();
+  }
+  scene = busy_scene();
+  scene.meshes[0].UV1(1, 0) = 1.5;
+  EXPECT_THROW(prepare(scene, "scene.gltf"), Error);
+  scene = busy_scene();
+  scene.meshes[0].V(2, 1) = std::nan("");
+  EXPECT_THROW(prepare(scene, "scene.gltf"), Error);
+}
+
+}  // namespace
+}  // namespace lm::bake

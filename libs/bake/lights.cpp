@@ -1,0 +1,170 @@
+#include "bake/lights.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bake/sampling.h"
+
+namespace lm::bake {
+
+using lm::scene::LightType;
+using lm::scene::PunctualLight;
+
+LightSet collect_lights(const lm::scene::Scene& scene, const Geometry& geometry) {
+  LightSet set;
+  for (const PunctualLight& light : scene.lights) {
+    if (light.intensity > 0.0 && light.color.maxCoeff() > 0.0) set.punctual.push_back(light);
+  }
+  for (int t = 0; t < geometry.triangle_count(); ++t) {
+    const Vector3d& L = geometry.emission[std::size_t(t)];
+    if (!(L.maxCoeff() > 0.0) || !(geometry.area[std::size_t(t)] > 0.0)) continue;
+    const Eigen::Vector3i& f = geometry.F[std::size_t(t)];
+    AreaLight light;
+    light.triangle = t;
+    light.p0 = geometry.P[std::size_t(f[0])];
+    light.p1 = geometry.P[std::size_t(f[1])];
+    light.p2 = geometry.P[std::size_t(f[2])];
+    light.normal = geometry.face_normal[std::size_t(t)];
+    light.area = geometry.area[std::size_t(t)];
+    light.radiance = L;
+    light.power = M_PI * std::max(luminance(L), 1e-6 * L.maxCoeff()) * light.area;
+    set.area.push_back(light);
+  }
+  return set;
+}
+
+double range_attenuation(double distance, double range) {
+  const double inverse_square = 1.0 / (distance * distance);
+  if (range <= 0.0) return inverse_square;
+  const double ratio = distance / range;
+  return std::clamp(1.0 - ratio * ratio * ratio * ratio, 0.0, 1.0) * inverse_square;
+}
+
+double spot_attenuation(double cos_angle, double inner_cone_angle, double outer_cone_angle) {
+  const double scale = 1.0 / std::max(0.001, std::cos(inner_cone_angle) - std::cos(outer_cone_angle));
+  const double offset = -std::cos(outer_cone_angle) * scale;
+  const double a = std::clamp(cos_angle * scale + offset, 0.0, 1.0);
+  return a * a;
+}
+
+PunctualIncidence punctual_incidence(const PunctualLight& light, const Vector3d& p, const Vector3d& n) {
+  PunctualIncidence in;
+  double falloff = 1.0;
+  if (light.type == LightType::Directional) {
+    in.direction = -light.direction.normalized();
+  } else {
+    const Vector3d to_light = light.position - p;
+    in.distance = to_light.norm();
+    if (!(in.distance > 0.0)) return in;
+    in.direction = to_light / in.distance;
+    falloff = range_attenuation(in.distance, light.range);
+    if (light.type == LightType::Spot) {
+      falloff *= spot_attenuation(-in.direction.dot(light.direction.normalized()), light.inner_cone_angle,
+                                  light.outer_cone_angle);
+    }
+  }
+  const double cos_theta = n.dot(in.direction);
+  if (cos_theta > 0.0 && falloff > 0.0) in.irradiance = light.color * (light.intensity * falloff * cos_theta);
+  return in;
+}
+
+namespace {
+
+// Clips the polygon `q` (points relative to the receiver) to n·q ≥ 0.
+int clip_to_hemisphere(const Vector3d (&in)[3], const Vector3d& n, Vector3d (&out)[4]) {
+  int count = 0;
+  for (int i = 0; i < 3; ++i) {
+    const Vector3d& a = in[i];
+    const Vector3d& b = in[(i + 1) % 3];
+    const double da = n.dot(a), db = n.dot(b);
+    if (da >= 0.0) out[count++] = a;
+    if ((da >= 0.0) != (db >= 0.0)) out[count++] = a + (b - a) * (da / (da - db));
+  }
+  return count;
+}
+
+}  // namespace
+
+Vector3d area_irradiance(const AreaLight& light, const Vector3d& p, const Vector3d& n) {
+  if ((p - light.p0).dot(light.normal) <= 0.0) return Vector3d::Zero();
+  const Vector3d q[3] = {light.p0 - p, light.p1 - p, light.p2 - p};
+  Vector3d clipped[4];
+  const int count = clip_to_hemisphere(q, n, clipped);
+  if (count < 3) return Vector3d::Zero();
+  double sum = 0.0;
+  for (int i = 0; i < count; ++i) {
+    const Vector3d a = clipped[i].normalized();
+    const Vector3d b = clipped[(i + 1) % count].normalized();
+    const Vector3d c = a.cross(b);
+    const double sine = c.norm();
+    if (sine > 0.0) sum += std::atan2(sine, a.dot(b)) * n.dot(c) / sine;
+  }
+  return light.radiance * (0.5 * std::abs(sum));
+}
+
+AreaSample sample_area_light(const AreaLight& light, const Eigen::Vector2d& u, const Vector3d& p,
+                             const Vector3d& n) {
+  const Eigen::Vector2d b = uniform_triangle(u);
+  AreaSample s;
+  s.point = (1 - b.x() - b.y()) * light.p0 + b.x() * light.p1 + b.y() * light.p2;
+  const Vector3d w = s.point - p;
+  s.distance = w.norm();
+  if (!(s.distance > 0.0)) return s;
+  s.direction = w / s.distance;
+  const double cos_receiver = n.dot(s.direction);
+  const double cos_emitter = -light.normal.dot(s.direction);
+  if (cos_receiver > 0.0 && cos_emitter > 0.0) {
+    s.estimate = light.radiance * (cos_receiver * cos_emitter * light.area / (s.distance * s.distance));
+  }
+  return s;
+}
+
+int AreaLightPicker::pick(double& u, double& probability) const {
+  const auto it = std::upper_bound(cdf.begin(), cdf.end(), u);
+  const std::size_t k = std::min(std::size_t(it - cdf.begin()), cdf.size() - 1);
+  const double low = k == 0 ? 0.0 : cdf[k - 1];
+  probability = cdf[k] - low;
+  u = std::clamp((u - low) / probability, 0.0, std::nextafter(1.0, 0.0));
+  return lights[k];
+}
+
+AreaLightPicker make_picker(const LightSet& lights, const std::vector<int>& subset) {
+  AreaLightPicker picker;
+  double total = 0.0;
+  for (int i : subset) total += lights.area[std::size_t(i)].power;
+  if (!(total > 0.0)) return picker;
+  double running = 0.0;
+  for (int i : subset) {
+    running += lights.area[std::size_t(i)].power;
+    picker.lights.push_back(i);
+    picker.cdf.push_back(running / total);
+  }
+  picker.cdf.back() = 1.0;
+  return picker;
+}
+
+bool may_reach(const PunctualLight& light, const Bounds& box) {
+  if (box.is_empty()) return false;
+  if (light.type == LightType::Directional) return true;
+  const Vector3d nearest = light.position.cwiseMax(box.lower).cwiseMin(box.upper);
+  if (light.range > 0.0 && (nearest - light.position).norm() >= light.range) return false;
+  if (light.type != LightType::Spot) return true;
+  const Vector3d centre = 0.5 * (box.lower + box.upper);
+  const double radius = 0.5 * (box.upper - box.lower).norm();
+  const Vector3d to_centre = centre - light.position;
+  const double d = to_centre.norm();
+  if (d <= radius) return true;
+  const double axis_angle = std::acos(std::clamp(to_centre.dot(light.direction.normalized()) / d, -1.0, 1.0));
+  return axis_angle - std::asin(radius / d) < light.outer_cone_angle;
+}
+
+bool may_reach(const AreaLight& light, const Bounds& box) {
+  if (box.is_empty()) return false;
+  // The box corner furthest along the normal decides whether any point is in front.
+  const Vector3d corner(light.normal.x() > 0 ? box.upper.x() : box.lower.x(),
+                        light.normal.y() > 0 ? box.upper.y() : box.lower.y(),
+                        light.normal.z() > 0 ? box.upper.z() : box.lower.z());
+  return (corner - light.p0).dot(light.normal) > 0.0;
+}
+
+}  // namespace lm::bake

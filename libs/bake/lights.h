@@ -1,0 +1,100 @@
+// The light models of the baker, separate from any texel loop so that
+// `evaluate` can compute reference irradiance at arbitrary surface points.
+// Units (CONVENTIONS.md): irradiance in lux. Point and spot lights of
+// intensity I candela give E = I·cosθ/d² (KHR_lights_punctual, with the
+// spec's range window and smooth cone falloff); directional lights of
+// intensity E⊥ lux give E⊥·cosθ; an emissive triangle of radiance L nits
+// gives E = ∫ L cosθ cosθ' / r² dA, emitting from its front face.
+#pragma once
+
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "bake/geometry.h"
+#include "scene/scene.h"
+
+namespace lm::bake {
+
+/// An emissive triangle: a Lambertian area light emitting from its front face.
+struct AreaLight {
+  int triangle = -1;        ///< triangle index in Geometry
+  Vector3d p0, p1, p2;      ///< world vertices, metres, counter-clockwise
+  Vector3d normal;          ///< unit front normal
+  double area = 0.0;        ///< m²
+  Vector3d radiance;        ///< nits, RGB
+  double power = 0.0;       ///< luminous power π·L·A (luminance of L), lm
+};
+
+struct LightSet {
+  std::vector<lm::scene::PunctualLight> punctual;
+  std::vector<AreaLight> area;
+  bool empty() const { return punctual.empty() && area.empty(); }
+};
+
+/// The punctual lights of `scene` and every emissive triangle of `geometry`.
+LightSet collect_lights(const lm::scene::Scene& scene, const Geometry& geometry);
+
+/// KHR_lights_punctual range window: 1/d² times max(min(1 − (d/range)⁴, 1), 0); range 0 = none.
+double range_attenuation(double distance, double range);
+/// KHR_lights_punctual spot falloff for cos of the angle from the spot axis:
+/// saturate(cd·scale + offset)², scale = 1/max(0.001, cos inner − cos outer).
+double spot_attenuation(double cos_angle, double inner_cone_angle, double outer_cone_angle);
+
+/// Unshadowed light arriving at a point from a punctual light.
+struct PunctualIncidence {
+  Vector3d irradiance{0, 0, 0};  ///< lux on the surface (cosθ included)
+  Vector3d direction{0, 0, 1};   ///< unit, from the point towards the light
+  double distance = std::numeric_limits<double>::infinity();  ///< metres; inf for directional
+  bool reaches() const { return irradiance.maxCoeff() > 0.0; }
+};
+
+/// Irradiance at `p` (unit normal `n`) from `light`, without shadows.
+PunctualIncidence punctual_incidence(const lm::scene::PunctualLight& light, const Vector3d& p, const Vector3d& n);
+
+/// Exact unshadowed irradiance at `p` (unit normal `n`) from an area light:
+/// the triangle clipped to the hemisphere above `p`, then Lambert's polygon
+/// formula E = L/2 Σ Θᵢ (n·Γᵢ). Zero behind the emitter.
+Vector3d area_irradiance(const AreaLight& light, const Vector3d& p, const Vector3d& n);
+
+/// One point sampled uniformly on an area light, seen from `p` (normal `n`).
+struct AreaSample {
+  Vector3d point{0, 0, 0};        ///< on the light, metres
+  Vector3d direction{0, 0, 1};    ///< unit, from p towards the point
+  double distance = 0.0;          ///< metres
+  Vector3d estimate{0, 0, 0};     ///< L cosθ cosθ' / r² / pdf(area): lux, unshadowed
+};
+
+/// Samples barycentrics `u` ∈ [0, 1)² of `light`; the estimate is zero when
+/// the point is behind p's horizon or p is behind the light.
+AreaSample sample_area_light(const AreaLight& light, const Eigen::Vector2d& u, const Vector3d& p, const Vector3d& n);
+
+/// A discrete distribution over a subset of area lights, proportional to power.
+struct AreaLightPicker {
+  std::vector<int> lights;   ///< indices into LightSet::area
+  std::vector<double> cdf;   ///< cumulative, last = 1
+  bool empty() const { return lights.empty(); }
+  /// Picks by `u` in [0, 1): returns the LightSet index, its probability,
+  /// and rescales `u` to [0, 1) for reuse (stratification carries over).
+  int pick(double& u, double& probability) const;
+};
+
+AreaLightPicker make_picker(const LightSet& lights, const std::vector<int>& subset);
+
+/// Axis-aligned box of sample points, for culling lights per tile.
+struct Bounds {
+  Vector3d lower{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                 std::numeric_limits<double>::infinity()};
+  Vector3d upper{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                 -std::numeric_limits<double>::infinity()};
+  void extend(const Vector3d& p) { lower = lower.cwiseMin(p); upper = upper.cwiseMax(p); }
+  bool is_empty() const { return lower.x() > upper.x(); }
+};
+
+/// False when `light` cannot reach any point of `box` (range, spot cone).
+bool may_reach(const lm::scene::PunctualLight& light, const Bounds& box);
+/// False when every point of `box` is behind the emitter's plane.
+bool may_reach(const AreaLight& light, const Bounds& box);
+
+}  // namespace lm::bake

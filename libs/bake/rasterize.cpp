@@ -1,0 +1,127 @@
+#include "bake/rasterize.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace lm::bake {
+
+using Eigen::Vector2d;
+
+bool triangle_overlaps_texel(const Vector2d& a, const Vector2d& b, const Vector2d& c, int x, int y) {
+  const Vector2d lo(x, y), hi(x + 1, y + 1);
+  // Box axes.
+  if (std::max({a.x(), b.x(), c.x()}) <= lo.x() || std::min({a.x(), b.x(), c.x()}) >= hi.x()) return false;
+  if (std::max({a.y(), b.y(), c.y()}) <= lo.y() || std::min({a.y(), b.y(), c.y()}) >= hi.y()) return false;
+  // Edge normals of the triangle.
+  const Vector2d v[3] = {a, b, c};
+  for (int i = 0; i < 3; ++i) {
+    const Vector2d e = v[(i + 1) % 3] - v[i];
+    const Vector2d axis(-e.y(), e.x());
+    if (axis.squaredNorm() == 0.0) continue;
+    double tri_lo = std::numeric_limits<double>::infinity(), tri_hi = -tri_lo;
+    for (const Vector2d& p : v) {
+      tri_lo = std::min(tri_lo, axis.dot(p));
+      tri_hi = std::max(tri_hi, axis.dot(p));
+    }
+    const double centre = axis.dot(0.5 * (lo + hi));
+    const double half = 0.5 * (std::abs(axis.x()) + std::abs(axis.y()));
+    if (tri_hi <= centre - half || tri_lo >= centre + half) return false;
+  }
+  return true;
+}
+
+namespace {
+
+template <typename Visit>
+void for_each_overlap(const Geometry& g, int width, int height, Visit visit) {
+  const Vector2d scale(width, height);
+  for (int t = 0; t < g.triangle_count(); ++t) {
+    if (!g.receiver[std::size_t(t)]) continue;
+    const Eigen::Vector3i& f = g.F[std::size_t(t)];
+    const Vector2d a = g.UV[std::size_t(f[0])].cwiseProduct(scale);
+    const Vector2d b = g.UV[std::size_t(f[1])].cwiseProduct(scale);
+    const Vector2d c = g.UV[std::size_t(f[2])].cwiseProduct(scale);
+    const Vector2d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+    const int x0 = std::max(0, int(std::floor(lo.x())) - 1), x1 = std::min(width - 1, int(std::floor(hi.x())));
+    const int y0 = std::max(0, int(std::floor(lo.y())) - 1), y1 = std::min(height - 1, int(std::floor(hi.y())));
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        if (triangle_overlaps_texel(a, b, c, x, y)) visit(y * width + x, t);
+      }
+    }
+  }
+}
+
+// Barycentrics (b1, b2) of the point of triangle t nearest to `q` in UV
+// space, and the squared UV distance (0 inside).
+double nearest_barycentrics(const Geometry& g, int t, const Vector2d& q, Vector2d& bary) {
+  const Eigen::Vector3i& f = g.F[std::size_t(t)];
+  const Vector2d v[3] = {g.UV[std::size_t(f[0])], g.UV[std::size_t(f[1])], g.UV[std::size_t(f[2])]};
+  const Vector2d e1 = v[1] - v[0], e2 = v[2] - v[0], d = q - v[0];
+  const double det = e1.x() * e2.y() - e1.y() * e2.x();
+  if (std::abs(det) > 1e-30) {
+    const double b1 = (d.x() * e2.y() - d.y() * e2.x()) / det;
+    const double b2 = (e1.x() * d.y() - e1.y() * d.x()) / det;
+    if (b1 >= 0 && b2 >= 0 && b1 + b2 <= 1) {
+      bary = {b1, b2};
+      return 0.0;
+    }
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    const Vector2d e = v[j] - v[i];
+    const double length2 = e.squaredNorm();
+    const double s = length2 > 0 ? std::clamp((q - v[i]).dot(e) / length2, 0.0, 1.0) : 0.0;
+    const double dist2 = (v[i] + s * e - q).squaredNorm();
+    if (dist2 < best) {
+      best = dist2;
+      double w[3] = {0, 0, 0};
+      w[i] = 1 - s;
+      w[j] = s;
+      bary = {w[1], w[2]};
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+TexelCover rasterize(const Geometry& geometry, int width, int height) {
+  TexelCover cover;
+  cover.width = width;
+  cover.height = height;
+  cover.offsets.assign(std::size_t(width) * std::size_t(height) + 1, 0);
+  for_each_overlap(geometry, width, height, [&](int texel, int) { ++cover.offsets[std::size_t(texel) + 1]; });
+  for (std::size_t i = 1; i < cover.offsets.size(); ++i) cover.offsets[i] += cover.offsets[i - 1];
+  cover.triangles.resize(std::size_t(cover.offsets.back()));
+  std::vector<int> next(cover.offsets.begin(), cover.offsets.end() - 1);
+  for_each_overlap(geometry, width, height,
+                   [&](int texel, int t) { cover.triangles[std::size_t(next[std::size_t(texel)]++)] = t; });
+  return cover;
+}
+
+SurfacePoint surface_point(const Geometry& geometry, const TexelCover& cover, int texel, const Vector2d& uv) {
+  SurfacePoint sp;
+  double best = std::numeric_limits<double>::infinity();
+  Vector2d best_bary(0, 0);
+  for (int k = cover.offsets[std::size_t(texel)]; k < cover.offsets[std::size_t(texel) + 1]; ++k) {
+    const int t = cover.triangles[std::size_t(k)];
+    Vector2d bary;
+    const double dist2 = nearest_barycentrics(geometry, t, uv, bary);
+    if (dist2 < best) {
+      best = dist2;
+      best_bary = bary;
+      sp.triangle = t;
+      if (dist2 == 0.0) break;  // inside: the first containing triangle wins
+    }
+  }
+  if (sp.triangle < 0) return sp;
+  sp.p = geometry.point(sp.triangle, best_bary.x(), best_bary.y());
+  sp.ng = geometry.face_normal[std::size_t(sp.triangle)];
+  sp.n = geometry.normal(sp.triangle, best_bary.x(), best_bary.y());
+  return sp;
+}
+
+}  // namespace lm::bake

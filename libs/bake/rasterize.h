@@ -1,0 +1,49 @@
+// Texels from triangles: every receiver triangle is rasterized in lightmap
+// space conservatively, so every texel its footprint touches is baked
+// (CONVENTIONS.md "Lightmap texels": texel (x, y) covers
+// u ∈ [x/W, (x+1)/W), v ∈ [y/H, (y+1)/H)). A UV position inside a texel
+// maps to a surface point: the triangle that contains it, else the nearest
+// point of the nearest triangle touching the texel — never a point off the
+// surface or on another chart.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "bake/geometry.h"
+
+namespace lm::bake {
+
+/// For each texel, the receiver triangles whose UV footprint overlaps it
+/// (compressed rows: texel i owns triangles[offsets[i] .. offsets[i+1])).
+struct TexelCover {
+  int width = 0;
+  int height = 0;
+  std::vector<int> offsets;    ///< width·height + 1
+  std::vector<int> triangles;  ///< ascending within a texel
+
+  bool is_covered(int texel) const { return offsets[std::size_t(texel) + 1] > offsets[std::size_t(texel)]; }
+  int texel_count() const { return width * height; }
+};
+
+/// Rasterizes every receiver triangle of `geometry` at width × height texels.
+TexelCover rasterize(const Geometry& geometry, int width, int height);
+
+/// A point on a receiver surface, as seen by the integrators.
+struct SurfacePoint {
+  int triangle = -1;
+  Vector3d p{0, 0, 0};   ///< world, metres
+  Vector3d n{0, 0, 1};   ///< unit shading normal
+  Vector3d ng{0, 0, 1};  ///< unit geometric (face) normal
+};
+
+/// The surface point for UV position `uv` ∈ texel `texel` (which must be covered).
+SurfacePoint surface_point(const Geometry& geometry, const TexelCover& cover, int texel, const Eigen::Vector2d& uv);
+
+/// True when the closed texel square [x, x+1]×[y, y+1] and the triangle
+/// (a, b, c), in texel units, overlap with positive area or the triangle's
+/// interior crosses the square (separating axis test, touching is not overlap).
+bool triangle_overlaps_texel(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c, int x, int y);
+
+}  // namespace lm::bake

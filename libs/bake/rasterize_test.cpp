@@ -1,0 +1,99 @@
+#include "bake/rasterize.h"
+
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "bake/test_scenes.h"
+#include "core/random.h"
+
+namespace lm::bake {
+namespace {
+
+using Eigen::Vector2d;
+
+// Area of triangle ∩ texel square by Sutherland–Hodgman: an independent overlap measure.
+double overlap_area(std::vector<Vector2d> poly, int x, int y) {
+  const double bounds[4] = {double(x), double(x + 1), double(y), double(y + 1)};
+  for (int side = 0; side < 4; ++side) {
+    std::vector<Vector2d> out;
+    auto inside = [&](const Vector2d& p) {
+      const double c = side < 2 ? p.x() : p.y();
+      return side % 2 == 0 ? c >= bounds[side] : c <= bounds[side];
+    };
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const Vector2d a = poly[i], b = poly[(i + 1) % poly.size()];
+      if (inside(a)) out.push_back(a);
+      if (inside(a) != inside(b)) {
+        const int k = side < 2 ? 0 : 1;
+        const double t = (bounds[side] - a[k]) / (b[k] - a[k]);
+        out.push_back(a + t * (b - a));
+      }
+    }
+    poly = out;
+    if (poly.empty()) return 0;
+  }
+  double area = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vector2d a = poly[i], b = poly[(i + 1) % poly.size()];
+    area += a.x() * b.y() - a.y() * b.x();
+  }
+  return std::abs(area) / 2;
+}
+
+TEST(Rasterize, CoversExactlyTheTexelsATriangleOverlaps) {
+  Rng rng(3, 0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Vector2d a(rng.uniform() * 16, rng.uniform() * 16), b(rng.uniform() * 16, rng.uniform() * 16),
+        c(rng.uniform() * 16, rng.uniform() * 16);
+    for (int y = 0; y < 16; ++y) {
+      for (int x = 0; x < 16; ++x) {
+        const double area = overlap_area({a, b, c}, x, y);
+        if (area > 1e-9) {
+          EXPECT_TRUE(triangle_overlaps_texel(a, b, c, x, y)) << trial << " " << x << "," << y;
+        } else if (area == 0.0) {
+          EXPECT_FALSE(triangle_overlaps_texel(a, b, c, x, y)) << trial << " " << x << "," << y;
+        }
+      }
+    }
+  }
+}
+
+TEST(Rasterize, ThinSliverStillGetsEveryTexelItCrosses) {
+  // A needle from texel (0, 0) to texel (9, 0), far thinner than a texel.
+  const Vector2d a(0.5, 0.5), b(9.5, 0.5), c(9.5, 0.5001);
+  for (int x = 0; x < 10; ++x) EXPECT_TRUE(triangle_overlaps_texel(a, b, c, x, 0)) << x;
+  EXPECT_FALSE(triangle_overlaps_texel(a, b, c, 10, 0));
+  EXPECT_FALSE(triangle_overlaps_texel(a, b, c, 3, 1));
+}
+
+TEST(Rasterize, SamplePointIsTheTexelCentreInsideElseTheNearestPointOfTheTriangle) {
+  lm::scene::Scene scene;
+  const int m = test::add_material(scene, Vector3d(1, 1, 1));
+  // One triangle whose UVs are its world (x, y): the diagonal crosses texels.
+  test::add_mesh(scene, {{0, 0, 0}, {0.9, 0, 0}, {0, 0.9, 0}}, {{0, 1, 2}}, {{0, 0}, {0.9, 0}, {0, 0.9}}, m);
+  const Geometry g = flatten_scene(scene, "test");
+  const TexelCover cover = rasterize(g, 8, 8);
+  int covered = 0;
+  for (int y = 0; y < 8; ++y) {
+    for (int x = 0; x < 8; ++x) {
+      const int texel = y * 8 + x;
+      covered += cover.is_covered(texel);
+      EXPECT_EQ(cover.is_covered(texel), x + y <= 7) << x << "," << y;  // the diagonal is x + y = 7.2 texels
+      if (!cover.is_covered(texel)) continue;
+      const Vector2d centre((x + 0.5) / 8, (y + 0.5) / 8);
+      const SurfacePoint sp = surface_point(g, cover, texel, centre);
+      if (centre.sum() <= 0.9) {
+        EXPECT_NEAR((sp.p.head<2>() - centre).norm(), 0.0, 1e-12);
+      } else {  // the nearest point lies on the diagonal, straight across from the centre
+        const Vector2d expected = centre - Vector2d(0.5, 0.5) * (centre.sum() - 0.9);
+        EXPECT_NEAR((sp.p.head<2>() - expected).norm(), 0.0, 1e-12);
+      }
+    }
+  }
+  EXPECT_EQ(covered, 36);
+}
+
+}  // namespace
+}  // namespace lm::bake

@@ -1,0 +1,120 @@
+// bake: lightmap irradiance (lux) of a glTF scene with lightmap UVs —
+// direct light with hard and soft shadows, ambient occlusion or indirect
+// bounces — as an EXR with R, G, B and the coverage in A (CONVENTIONS.md).
+#include <cstdio>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "bake/bake.h"
+#include "cli/run_tool.h"
+#include "core/error.h"
+#include "exr/exr_io.h"
+#include "scene/scene_io.h"
+
+namespace {
+
+struct Args {
+  std::string input, output, effect = "direct";
+  lm::bake::BakeOptions bake;
+  bool no_early_exit = false;
+};
+
+const char* effect_name(lm::bake::Effect effect) {
+  switch (effect) {
+    case lm::bake::Effect::Direct: return "direct";
+    case lm::bake::Effect::Ao: return "ao";
+    case lm::bake::Effect::Indirect: return "indirect";
+  }
+  return "?";
+}
+
+lm::exr::Attributes attributes(const Args& args, const lm::bake::BakeOptions& o, const lm::bake::BakeStats& s) {
+  lm::exr::Attributes a = lm::cli::provenance("bake", {args.input});
+  auto put = [&a](const std::string& key, auto value) { a["bake:" + key] = std::to_string(value); };
+  a["bake:effect"] = effect_name(o.effect);
+  a["bake:units"] = o.effect == lm::bake::Effect::Ao ? "unoccluded fraction" : "lux";
+  put("resolution", o.resolution);
+  put("samples", o.samples);
+  put("supersample", o.supersample);
+  put("bounces", o.bounces);
+  a["bake:ao_distance"] = std::to_string(o.ao_distance) + (o.ao_distance > 0 ? " m" : " (scene diagonal)");
+  put("seed", o.seed);
+  put("early_exit_samples", o.early_exit_samples);
+  put("validity_rays", o.validity_rays);
+  put("texels_covered", s.texels_covered);
+  put("texels_invalid", s.texels_invalid);
+  put("texels_filled", s.texels_filled);
+  put("sample_points", s.sample_points);
+  put("early_exit_points", s.early_exits);
+  put("penumbra_points", s.penumbra_points);
+  put("rays", s.rays());
+  put("rays_shadow", s.rays_shadow);
+  put("rays_validity", s.rays_validity);
+  put("rays_ao", s.rays_ao);
+  put("rays_indirect", s.rays_indirect);
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%.3f", s.seconds);
+  a["bake:seconds"] = seconds;
+  return a;
+}
+
+void run_bake(Args& args) {
+  lm::bake::BakeOptions options = args.bake;
+  options.effect = args.effect == "ao" ? lm::bake::Effect::Ao
+                   : args.effect == "indirect" ? lm::bake::Effect::Indirect
+                                                : lm::bake::Effect::Direct;
+  if (args.no_early_exit) options.early_exit_samples = 0;
+  const lm::scene::Scene scene = lm::scene::read_scene(args.input);
+  if (options.resolution == 0) options.resolution = scene.atlas.resolution;
+  if (options.resolution == 0) {
+    throw lm::Error(args.input, "no --resolution given and the scene records no atlas resolution (run unwrap)");
+  }
+  lm::bake::check_options(options, args.input);
+  const lm::bake::BakeScene prepared = lm::bake::prepare(scene, args.input);
+  if (options.effect != lm::bake::Effect::Ao && prepared.lights.empty()) {
+    lm::cli::warn(args.input + ": the scene has no lights (no KHR_lights_punctual light, no emissive "
+                  "material); the lightmap is black");
+  }
+  const lm::bake::BakeResult result = lm::bake::bake(prepared, options, args.input);
+  lm::exr::write_exr(args.output, result.lightmap, attributes(args, options, result.stats));
+  if (!lm::cli::common_options().quiet) {
+    std::fprintf(stderr, "bake: %s %dx%d, %llu texels, %llu rays in %.2f s (%.1f Mrays/s)\n",
+                 effect_name(options.effect), options.resolution, options.resolution,
+                 static_cast<unsigned long long>(result.stats.texels_covered),
+                 static_cast<unsigned long long>(result.stats.rays()), result.stats.seconds,
+                 result.stats.seconds > 0 ? double(result.stats.rays()) / result.stats.seconds * 1e-6 : 0.0);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Bakes a lightmap of a glTF scene into its lightmap UVs (TEXCOORD_1): irradiance in lux in R, G, B "
+               "(or the ambient-occlusion fraction), coverage in A.\n"
+               "Example: bake scenes/soft_shadow.gltf -o soft.exr --resolution 512 --samples 64"};
+  Args args;
+  app.add_option("input", args.input, "Scene (.gltf/.glb) with lightmap UVs and lights")->required();
+  app.add_option("-o,--output", args.output, "Lightmap EXR to write")->required();
+  app.add_option("--resolution", args.bake.resolution,
+                 "Texels per side, 1 to 8192 (default: the atlas resolution recorded by unwrap)");
+  app.add_option("--effect", args.effect, "What to bake")
+      ->check(CLI::IsMember({"direct", "ao", "indirect"}))
+      ->capture_default_str();
+  app.add_option("--samples", args.bake.samples, "Area-light samples, AO rays or indirect paths per sample point")
+      ->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str();
+  app.add_option("--supersample", args.bake.supersample, "K: bake K x K jittered points per texel and average")
+      ->check(CLI::Range(1, lm::bake::kMaxSupersample))
+      ->capture_default_str();
+  app.add_option("--bounces", args.bake.bounces, "Diffuse bounces of --effect indirect")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app.add_option("--ao-distance", args.bake.ao_distance, "AO reach in metres (0 = the scene's diagonal)")
+      ->check(CLI::Range(0.0, 1e30))
+      ->capture_default_str();
+  app.add_option("--seed", args.bake.seed, "Random seed")->capture_default_str();
+  app.add_flag("--no-early-exit", args.no_early_exit,
+               "Take every area-light sample even where the first ones agree (for comparisons)");
+  return lm::cli::run_tool(app, argc, argv, [&] { run_bake(args); });
+}
