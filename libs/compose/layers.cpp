@@ -43,6 +43,21 @@ void check_coverage(const Layer& reference, const Layer& layer) {
 
 }  // namespace
 
+Layer make_layer(const std::string& name, const std::string& path, const Image& image) {
+  Layer layer{name, path, Image(image.width, image.height, {})};
+  for (const char* channel : {"R", "G", "B", "A"}) {
+    const std::string prefixed = name + "." + channel;
+    const int plain = image.channel_index(channel), layered = image.channel_index(prefixed);
+    const bool is_layered = image.channel_index(name + ".R") >= 0 && !image.has_channel("R");
+    const int pick = is_layered && layered >= 0 ? layered : plain;
+    if (pick < 0)
+      throw Error(path, std::string("no channel \"") + (is_layered && channel != std::string("A") ? prefixed : channel) +
+                            "\" (an effect layer holds R, G, B, A)");
+    layer.image.channels.push_back({channel, image.channels[std::size_t(pick)].texels});
+  }
+  return layer;
+}
+
 std::string default_expression(const std::vector<std::string>& names) {
   if (names.empty()) throw Error("compose: no effect layers given (--direct, --indirect, --ao)");
   std::vector<std::string> irradiance;

@@ -20,6 +20,12 @@ struct Layer {
   Image image;
 };
 
+/// The layer `name` of a file's image, as R, G, B, A: the channels R, G, B, A
+/// or, in a multi-layer EXR, "<name>.R", "<name>.G", "<name>.B" and "<name>.A"
+/// (A alone also serves). Throws lm::Error("<path>: no channel ...") when
+/// either form is incomplete.
+Layer make_layer(const std::string& name, const std::string& path, const Image& image);
+
 /// The formula for the layers present, dropping the missing ones sensibly:
 /// "(direct + indirect) * ao", "direct + indirect", "direct * ao", "ao", ...
 /// Names other than direct, indirect and ao are added to the irradiance sum.

@@ -82,6 +82,28 @@ TEST(CombineLayers, DisagreeingCoverageNamesTheFileAndTexel) {
             "/tmp/ao.exr: coverage (A) differs from /tmp/direct.exr at 2 texels, first at texel (3, 1)");
 }
 
+TEST(MakeLayer, TakesPlainOrLayerPrefixedChannels) {
+  Image plain(2, 1, {"A", "B", "G", "R"}, 0.0f);  // EXR order
+  plain.channel("G").texels = {1, 2};
+  const Layer from_plain = make_layer("direct", "d.exr", plain);
+  ASSERT_EQ(from_plain.image.channels.size(), 4u);
+  EXPECT_EQ(from_plain.image.channels[1].name, "G");
+  EXPECT_EQ(from_plain.image.channels[1].texels, (std::vector<float>{1, 2}));
+
+  Image layered(2, 1, {"A", "ao.B", "ao.G", "ao.R", "direct.R"}, 0.0f);
+  layered.channel("ao.R").texels = {0.5f, 0.25f};
+  layered.channel("A").texels = {1, 0};
+  const Layer ao = make_layer("ao", "m.exr", layered);
+  EXPECT_EQ(ao.image.channels[0].texels, (std::vector<float>{0.5f, 0.25f}));
+  EXPECT_EQ(ao.image.channels[3].texels, (std::vector<float>{1, 0}));
+  try {
+    make_layer("direct", "m.exr", layered);
+    ADD_FAILURE() << "no direct.G: expected an error";
+  } catch (const Error& error) {
+    EXPECT_STREQ(error.what(), "m.exr: no channel \"direct.G\" (an effect layer holds R, G, B, A)");
+  }
+}
+
 TEST(CombineLayers, ExpressionNameWithoutLayerIsAnError) {
   EXPECT_EQ(error_of({layer("direct", 1)}, "direct * ao"), "--expr: no layer \"ao\" was given");
 }

@@ -28,7 +28,7 @@ struct Args {
 std::vector<lm::compose::Layer> read_layers(const Args& args) {
   std::vector<lm::compose::Layer> layers;
   for (const auto& [name, path] : {std::pair{"direct", args.direct}, {"indirect", args.indirect}, {"ao", args.ao}})
-    if (!path.empty()) layers.push_back({name, path, lm::exr::read_exr(path).image});
+    if (!path.empty()) layers.push_back(lm::compose::make_layer(name, path, lm::exr::read_exr(path).image));
   return layers;
 }
 

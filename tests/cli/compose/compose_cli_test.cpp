@@ -122,6 +122,21 @@ TEST(ComposeCli, SeamsOfAnUnwrappedCubeVanishAndDilationDefaultsToTheScenePaddin
   EXPECT_LT(compose::fixture::surface_mismatch(rgb(file.image), seams, 97), 0.02 + 2 * 12.0 / 256);
 }
 
+TEST(ComposeCli, SameTexelsAtAnyThreadCount) {
+  const fs::path dir = test::scratch_dir();
+  compose::fixture::UnwrappedCube cube = compose::fixture::unwrapped_cube();
+  cube.scene.atlas = {compose::fixture::kWidth, 2, 12.0};
+  const std::string gltf = (dir / "cube.gltf").string();
+  scene::write_scene(gltf, cube.scene);
+  const std::string d = write_layer(dir, "direct", compose::fixture::cube_lightmap(cube));
+  const std::string common = "--direct " + d + " --seams " + gltf + " --filter bilinear --dilate 3 --pixel-type float";
+  ASSERT_EQ(run("compose", common + " --threads 1 -o " + quoted(dir / "one.exr")).exit_code, 0);
+  ASSERT_EQ(run("compose", common + " --threads 2 -o " + quoted(dir / "two.exr")).exit_code, 0);
+  const Image one = exr::read_exr((dir / "one.exr").string()).image, two = exr::read_exr((dir / "two.exr").string()).image;
+  ASSERT_EQ(one.channels.size(), two.channels.size());
+  for (std::size_t c = 0; c < one.channels.size(); ++c) EXPECT_EQ(one.channels[c].texels, two.channels[c].texels);
+}
+
 TEST(ComposeCli, MismatchedSizeIsOneLineNamingTheFileAndLeavesNoOutput) {
   const fs::path dir = test::scratch_dir();
   const std::string d = write_layer(dir, "direct", layer_image(1)), a = write_layer(dir, "ao", layer_image(1, 16));
