@@ -1,0 +1,64 @@
+// The evaluation of one or two lightmap layouts against reference
+// irradiance (docs/evaluate.md): sample points on the scene's receivers
+// (sampling.h), reference light at each (reference.h), the lightmap's value
+// there (lookup.h), and statistics overall, at transition points and
+// elsewhere (metrics.h), with the texel density of each layout.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/image.h"
+#include "evaluate/metrics.h"
+#include "evaluate/reference.h"
+#include "scene/scene.h"
+
+namespace lm::evaluate {
+
+struct EvaluateOptions {
+  int points = 10000;  ///< N: points on the receivers
+  ReferenceOptions reference;
+};
+
+/// A layout to evaluate: a mesh with TEXCOORD_1 and, optionally, its lightmap
+/// (without one only the texel density is measured, at width × height).
+struct LayoutInput {
+  const lm::scene::Scene* mesh = nullptr;
+  std::string mesh_path;
+  const Image* lightmap = nullptr;  ///< R, G, B required; null = density only
+  std::string lightmap_path;
+  int width = 0, height = 0;  ///< the lightmap's, when there is one
+};
+
+struct LayoutResult {
+  std::string mesh_path, lightmap_path;
+  int width = 0, height = 0;
+  bool has_errors = false;  ///< false for a density-only layout
+  ErrorStats all, transition, elsewhere;
+  double density_transition = 0;  ///< mean texels/m² at transition points
+  double density_elsewhere = 0;   ///< mean texels/m² at the other points
+  double density_all = 0;
+  double max_distance = 0;  ///< metres, largest gap between a point and the layout's surface
+  std::vector<Eigen::Vector3d> value;  ///< per point, lux (empty without a lightmap)
+  std::vector<double> density;         ///< per point, texels/m²
+};
+
+struct Evaluation {
+  std::string scene_path;
+  EvaluateOptions options;
+  double transition_radius = 0;  ///< metres, as used
+  int transition_count = 0;
+  std::vector<SurfacePoint> points;
+  std::vector<Eigen::Vector3d> reference;  ///< per point, lux
+  std::vector<char> is_transition;         ///< per point
+  std::vector<LayoutResult> layouts;       ///< in the order given
+};
+
+/// Evaluates every layout on the same points. Throws lm::Error naming the
+/// file for a scene without receivers, a layout without TEXCOORD_1 or a
+/// lightmap without R, G, B.
+Evaluation evaluate(const lm::scene::Scene& scene, const std::string& scene_path,
+                    const std::vector<LayoutInput>& layouts, const EvaluateOptions& options);
+
+}  // namespace lm::evaluate

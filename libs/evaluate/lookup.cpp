@@ -1,0 +1,42 @@
+#include "evaluate/lookup.h"
+
+#include <cmath>
+
+#include "core/bilinear.h"
+#include "core/error.h"
+
+namespace lm::evaluate {
+
+double texel_density(const Vector2d& uv0, const Vector2d& uv1, const Vector2d& uv2, double world_area,
+                     int width, int height) {
+  const Vector2d e1 = uv1 - uv0, e2 = uv2 - uv0;
+  const double uv_area = 0.5 * std::abs(e1.x() * e2.y() - e1.y() * e2.x());
+  return world_area > 0 ? double(width) * double(height) * uv_area / world_area : 0.0;
+}
+
+Vector3d lightmap_value(const Image& lightmap, const Vector2d& uv) {
+  const int r = lightmap.channel_index("R"), g = lightmap.channel_index("G"), b = lightmap.channel_index("B");
+  return {bilinear(lightmap, r, uv.x(), uv.y()), bilinear(lightmap, g, uv.x(), uv.y()),
+          bilinear(lightmap, b, uv.x(), uv.y())};
+}
+
+LayoutLookup::LayoutLookup(const lm::scene::Scene& mesh, const std::string& path, int width, int height)
+    : surface_(receiver_surface(mesh, path, /*with_uvs=*/true)), width_(width), height_(height) {
+  if (surface_.triangle_count() == 0) throw Error(path, "no receiver triangles to look the lightmap up on");
+  grid_ = std::make_unique<ClosestPointGrid>(surface_);
+}
+
+LayoutPoint LayoutLookup::locate(const SurfacePoint& point) const {
+  const ClosestHit hit = grid_->find(point.position, point.face_normal);
+  LayoutPoint out;
+  out.triangle = hit.triangle;
+  out.distance = hit.distance;
+  out.uv = surface_.uv(hit.triangle, hit.b1, hit.b2);
+  const Eigen::Vector3i& f = surface_.F[std::size_t(hit.triangle)];
+  out.texel_density = texel_density(surface_.UV[std::size_t(f[0])], surface_.UV[std::size_t(f[1])],
+                                    surface_.UV[std::size_t(f[2])], surface_.area[std::size_t(hit.triangle)],
+                                    width_, height_);
+  return out;
+}
+
+}  // namespace lm::evaluate

@@ -1,0 +1,52 @@
+// Finding a point on a lightmap layout and reading the lightmap there, as
+// a GPU would: the closest point on the layout's mesh (which may have split
+// or refined triangles), its TEXCOORD_1 by barycentric interpolation, and
+// the R, G, B channels bilinear between texel centres, clamped at the
+// border (CONVENTIONS.md "Lightmap texels", core/bilinear.h).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "core/image.h"
+#include "evaluate/closest_point.h"
+#include "evaluate/sampling.h"
+#include "scene/scene.h"
+
+namespace lm::evaluate {
+
+/// A point as the layout sees it.
+struct LayoutPoint {
+  int triangle = -1;         ///< triangle of the layout's receiver surface
+  Vector2d uv{0, 0};         ///< lightmap UV
+  double distance = 0;       ///< metres from the queried point to the layout's surface
+  double texel_density = 0;  ///< texels per m² of the triangle: W·H·(UV area) / (world area)
+};
+
+/// Texels per m² of a triangle: `width`·`height`·(UV area) / (world area).
+double texel_density(const Vector2d& uv0, const Vector2d& uv1, const Vector2d& uv2, double world_area,
+                     int width, int height);
+
+/// R, G, B of `lightmap` at `uv`, bilinear between texel centres, clamped.
+Vector3d lightmap_value(const Image& lightmap, const Vector2d& uv);
+
+/// A layout: the receivers of a mesh with lightmap UVs, at a resolution.
+class LayoutLookup {
+ public:
+  /// Throws lm::Error(`path`, ...) when a receiver has no TEXCOORD_1 or the
+  /// mesh has no receiver triangle.
+  LayoutLookup(const lm::scene::Scene& mesh, const std::string& path, int width, int height);
+  LayoutLookup(const LayoutLookup&) = delete;
+  LayoutLookup& operator=(const LayoutLookup&) = delete;
+
+  LayoutPoint locate(const SurfacePoint& point) const;
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  Surface surface_;
+  std::unique_ptr<ClosestPointGrid> grid_;
+  int width_, height_;
+};
+
+}  // namespace lm::evaluate

@@ -1,0 +1,130 @@
+#include "evaluate/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+namespace lm::evaluate {
+
+namespace {
+
+double ratio(double a, double b) { return b != 0 ? a / b : std::numeric_limits<double>::quiet_NaN(); }
+
+std::string number(double x, const char* format = "%.6g") {
+  if (!std::isfinite(x)) return "n/a";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, x);
+  return buffer;
+}
+
+nlohmann::json finite(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+std::string row(const char* label, const ErrorStats& s, bool has_errors, double density) {
+  char buffer[256];
+  if (has_errors) {
+    std::snprintf(buffer, sizeof buffer, "  %-12s %8d %12s %10s %12s %12s %12s %12s\n", label, s.count,
+                  number(s.rmse).c_str(), number(s.relative_rmse, "%.4f").c_str(), number(s.mean_abs).c_str(),
+                  number(s.p99).c_str(), number(s.mean_reference).c_str(), number(density).c_str());
+  } else {
+    std::snprintf(buffer, sizeof buffer, "  %-12s %8s %12s %10s %12s %12s %12s %12s\n", label, "", "-", "-", "-",
+                  "-", "-", number(density).c_str());
+  }
+  return buffer;
+}
+
+nlohmann::json stats_json(const ErrorStats& s) {
+  return {{"points", s.count},          {"rmse", finite(s.rmse)},
+          {"relative_rmse", finite(s.relative_rmse)}, {"mean_abs", finite(s.mean_abs)},
+          {"p99", finite(s.p99)},        {"mean_reference", finite(s.mean_reference)}};
+}
+
+}  // namespace
+
+Comparison compare(const LayoutResult& first, const LayoutResult& second) {
+  Comparison c;
+  c.density_transition = ratio(first.density_transition, second.density_transition);
+  c.density_elsewhere = ratio(first.density_elsewhere, second.density_elsewhere);
+  c.density_all = ratio(first.density_all, second.density_all);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const bool both = first.has_errors && second.has_errors;
+  c.rmse_all = both ? ratio(first.all.rmse, second.all.rmse) : nan;
+  c.rmse_transition = both ? ratio(first.transition.rmse, second.transition.rmse) : nan;
+  c.rmse_elsewhere = both ? ratio(first.elsewhere.rmse, second.elsewhere.rmse) : nan;
+  return c;
+}
+
+std::string format_table(const Evaluation& ev) {
+  std::string out = ev.scene_path + ": " + std::to_string(ev.points.size()) + " points, " +
+                    std::to_string(ev.transition_count) + " at transitions (radius " +
+                    number(ev.transition_radius) + " m), " + std::to_string(ev.options.reference.area_samples) +
+                    " samples per emitter triangle, seed " + std::to_string(ev.options.reference.seed) + "\n";
+  for (const LayoutResult& layout : ev.layouts) {
+    out += "\nlayout " + layout.mesh_path +
+           (layout.has_errors ? " with " + layout.lightmap_path : std::string(" (texel density only)")) + ", " +
+           std::to_string(layout.width) + "x" + std::to_string(layout.height) + " texels\n";
+    char header[256];
+    std::snprintf(header, sizeof header, "  %-12s %8s %12s %10s %12s %12s %12s %12s\n", "", "points", "RMSE lx",
+                  "rel RMSE", "mean|e| lx", "p99 lx", "mean E lx", "texels/m2");
+    out += header;
+    out += row("all", layout.all, layout.has_errors, layout.density_all);
+    if (!layout.has_errors) {
+      out.replace(out.size() - 1, 1, "  (" + std::to_string(ev.points.size()) + " points)\n");
+    }
+    out += row("transitions", layout.transition, layout.has_errors, layout.density_transition);
+    out += row("elsewhere", layout.elsewhere, layout.has_errors, layout.density_elsewhere);
+  }
+  if (ev.layouts.size() >= 2) {
+    const Comparison c = compare(ev.layouts[0], ev.layouts[1]);
+    out += "\nfirst / second layout: texel density at transitions " + number(c.density_transition, "%.4g") +
+           "x, elsewhere " + number(c.density_elsewhere, "%.4g") + "x, overall " + number(c.density_all, "%.4g") +
+           "x\n";
+    if (ev.layouts[0].has_errors && ev.layouts[1].has_errors) {
+      out += "first / second layout: RMSE at transitions " + number(c.rmse_transition, "%.4g") + "x, elsewhere " +
+             number(c.rmse_elsewhere, "%.4g") + "x, overall " + number(c.rmse_all, "%.4g") + "x\n";
+    }
+  }
+  return out;
+}
+
+std::string format_json(const Evaluation& ev) {
+  nlohmann::json doc;
+  doc["scene"] = ev.scene_path;
+  doc["points"] = ev.points.size();
+  doc["transition_points"] = ev.transition_count;
+  doc["transition_radius_m"] = ev.transition_radius;
+  doc["reference_samples"] = ev.options.reference.area_samples;
+  doc["seed"] = ev.options.reference.seed;
+  nlohmann::json layouts = nlohmann::json::array();
+  for (const LayoutResult& layout : ev.layouts) {
+    nlohmann::json l;
+    l["mesh"] = layout.mesh_path;
+    l["lightmap"] = layout.has_errors ? nlohmann::json(layout.lightmap_path) : nlohmann::json(nullptr);
+    l["width"] = layout.width;
+    l["height"] = layout.height;
+    if (layout.has_errors) {
+      l["all"] = stats_json(layout.all);
+      l["transition"] = stats_json(layout.transition);
+      l["elsewhere"] = stats_json(layout.elsewhere);
+    }
+    l["texel_density"] = {{"all", finite(layout.density_all)},
+                          {"transition", finite(layout.density_transition)},
+                          {"elsewhere", finite(layout.density_elsewhere)}};
+    l["max_distance_m"] = layout.max_distance;
+    layouts.push_back(l);
+  }
+  doc["layouts"] = layouts;
+  if (ev.layouts.size() >= 2) {
+    const Comparison c = compare(ev.layouts[0], ev.layouts[1]);
+    doc["comparison"] = {{"density_ratio_transition", finite(c.density_transition)},
+                         {"density_ratio_elsewhere", finite(c.density_elsewhere)},
+                         {"density_ratio_all", finite(c.density_all)},
+                         {"rmse_ratio_transition", finite(c.rmse_transition)},
+                         {"rmse_ratio_elsewhere", finite(c.rmse_elsewhere)},
+                         {"rmse_ratio_all", finite(c.rmse_all)}};
+  }
+  return doc.dump(2) + "\n";
+}
+
+}  // namespace lm::evaluate
