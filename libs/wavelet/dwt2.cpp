@@ -1,6 +1,7 @@
 #include "wavelet/dwt2.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -18,25 +19,39 @@ constexpr int kColumnBlock = 16;
 // Filters the first `n` entries of each selected line of `buf` (stride `stride`
 // between rows) and writes lo to [0, m) and hi to [m, 2m) of the same line.
 template <class T>
+struct ColumnScratch {
+  std::vector<T> lines, out, z;
+};
+
+template <class T>
 void transform_columns(std::vector<T>& buf, std::size_t stride, int columns, int n, Filter filter, Mode mode) {
   const int m = band_length(n, filter, mode);
+  // Line strides off a power of two, so that the lines of a block do not all
+  // fall into the same cache set.
+  const std::size_t in_stride = std::size_t(n) + 16, out_stride = std::size_t(2 * m) + 16;
   const int blocks = (columns + kColumnBlock - 1) / kColumnBlock;
+  // Scratch per thread, not per task: large fresh allocations cost page faults.
+  tbb::enumerable_thread_specific<ColumnScratch<T>> scratch;
   tbb::parallel_for(tbb::blocked_range<int>(0, blocks), [&](const tbb::blocked_range<int>& range) {
-    std::vector<T> lines(static_cast<std::size_t>(kColumnBlock * n)), z;
-    std::vector<T> out(static_cast<std::size_t>(kColumnBlock * 2 * m));
+    ColumnScratch<T>& local = scratch.local();
+    local.lines.resize(kColumnBlock * in_stride);
+    local.out.resize(kColumnBlock * out_stride);
+    std::vector<T>& lines = local.lines;
+    std::vector<T>& out = local.out;
+    std::vector<T>& z = local.z;
     for (int block = range.begin(); block != range.end(); ++block) {
       const int x0 = block * kColumnBlock, width = std::min(kColumnBlock, columns - x0);
       for (int y = 0; y < n; ++y) {
         const T* row = buf.data() + std::size_t(y) * stride + std::size_t(x0);
-        for (int c = 0; c < width; ++c) lines[std::size_t(c) * std::size_t(n) + std::size_t(y)] = row[c];
+        for (int c = 0; c < width; ++c) lines[std::size_t(c) * in_stride + std::size_t(y)] = row[c];
       }
       for (int c = 0; c < width; ++c) {
-        T* o = out.data() + std::size_t(c) * std::size_t(2 * m);
-        detail::dwt_line(lines.data() + std::size_t(c) * std::size_t(n), n, filter, mode, o, o + m, z);
+        T* o = out.data() + std::size_t(c) * out_stride;
+        detail::dwt_line(lines.data() + std::size_t(c) * in_stride, n, filter, mode, o, o + m, z);
       }
       for (int y = 0; y < 2 * m; ++y) {
         T* row = buf.data() + std::size_t(y) * stride + std::size_t(x0);
-        for (int c = 0; c < width; ++c) row[c] = out[std::size_t(c) * std::size_t(2 * m) + std::size_t(y)];
+        for (int c = 0; c < width; ++c) row[c] = out[std::size_t(c) * out_stride + std::size_t(y)];
       }
     }
   });
@@ -45,12 +60,13 @@ void transform_columns(std::vector<T>& buf, std::size_t stride, int columns, int
 template <class T>
 void transform_rows(std::vector<T>& buf, std::size_t stride, int rows, int n, Filter filter, Mode mode) {
   const int m = band_length(n, filter, mode);
+  tbb::enumerable_thread_specific<std::vector<T>> scratch;
   tbb::parallel_for(tbb::blocked_range<int>(0, rows, 8), [&](const tbb::blocked_range<int>& range) {
-    std::vector<T> line(static_cast<std::size_t>(n)), z;
+    std::vector<T>& z = scratch.local();
     for (int y = range.begin(); y != range.end(); ++y) {
+      // dwt_line reads the whole row into z before it writes: in place is safe.
       T* row = buf.data() + std::size_t(y) * stride;
-      std::copy(row, row + n, line.begin());
-      detail::dwt_line(line.data(), n, filter, mode, row, row + m, z);
+      detail::dwt_line(row, n, filter, mode, row, row + m, z);
     }
   });
 }

@@ -1,6 +1,7 @@
 #include "wavelet/gradient.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -44,7 +45,11 @@ void run_edges(LineWork<T>& w, long a, long b, long n, Filter filter, Mode mode,
   const long base = first - (f - 1) - margin;
   const long length = last + margin - base + 1;
   w.z.resize(std::size_t(length));
-  for (long k = 0; k < length; ++k) w.z[std::size_t(k)] = w.x[std::size_t(run_index(k + base, a, b, n, mode))];
+  // The run itself is copied; only the padding is mapped.
+  const long begin = std::clamp(a - base, 0L, length), end = std::clamp(b - base, begin, length);
+  for (long k = 0; k < begin; ++k) w.z[std::size_t(k)] = w.x[std::size_t(run_index(k + base, a, b, n, mode))];
+  std::copy(w.x.begin() + (begin + base), w.x.begin() + (end + base), w.z.begin() + begin);
+  for (long k = end; k < length; ++k) w.z[std::size_t(k)] = w.x[std::size_t(run_index(k + base, a, b, n, mode))];
   w.d.resize(std::size_t(count));
   detail::undecimated_detail(filter, w.z, first - base, count, w.d.data(), w.a, w.b);
 
@@ -101,8 +106,9 @@ struct Channels {
 };
 
 void horizontal_pass(const Channels& c, int width, int height, const GradientOptions& o, double epsilon) {
+  tbb::enumerable_thread_specific<LineWork<double>> work;
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 4), [&](const tbb::blocked_range<int>& range) {
-    LineWork<double> w;
+    LineWork<double>& w = work.local();
     w.x.resize(std::size_t(width));
     w.coverage.assign(std::size_t(width), 1.0f);
     for (int y = range.begin(); y != range.end(); ++y) {
@@ -121,10 +127,21 @@ void horizontal_pass(const Channels& c, int width, int height, const GradientOpt
 
 void vertical_pass(const Channels& c, int width, int height, const GradientOptions& o, double epsilon) {
   const int blocks = (width + kColumnBlock - 1) / kColumnBlock;
-  tbb::parallel_for(tbb::blocked_range<int>(0, blocks), [&](const tbb::blocked_range<int>& range) {
+  struct Scratch {
     LineWork<double> w;
+    std::vector<float> signal, coverage;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  tbb::parallel_for(tbb::blocked_range<int>(0, blocks), [&](const tbb::blocked_range<int>& range) {
+    Scratch& local = scratch.local();
+    LineWork<double>& w = local.w;
     const std::size_t h = std::size_t(height);
-    std::vector<float> signal(kColumnBlock * h), coverage(kColumnBlock * h, 1.0f);
+    // Line strides off a power of two keep the block's lines in different cache sets.
+    const std::size_t ls = h + 16;
+    std::vector<float>& signal = local.signal;
+    std::vector<float>& coverage = local.coverage;
+    signal.resize(kColumnBlock * ls);
+    coverage.assign(kColumnBlock * ls, 1.0f);
     w.x.resize(h);
     w.coverage.resize(h);
     for (int block = range.begin(); block != range.end(); ++block) {
@@ -132,13 +149,13 @@ void vertical_pass(const Channels& c, int width, int height, const GradientOptio
       for (std::size_t y = 0; y < h; ++y) {
         const std::size_t row = y * std::size_t(width) + std::size_t(x0);
         for (int k = 0; k < bw; ++k) {
-          signal[std::size_t(k) * h + y] = c.signal[row + std::size_t(k)];
-          if (c.coverage) coverage[std::size_t(k) * h + y] = c.coverage[row + std::size_t(k)];
+          signal[std::size_t(k) * ls + y] = c.signal[row + std::size_t(k)];
+          if (c.coverage) coverage[std::size_t(k) * ls + y] = c.coverage[row + std::size_t(k)];
         }
       }
       for (int k = 0; k < bw; ++k) {
-        std::copy_n(signal.begin() + std::ptrdiff_t(std::size_t(k) * h), h, w.x.begin());
-        std::copy_n(coverage.begin() + std::ptrdiff_t(std::size_t(k) * h), h, w.coverage.begin());
+        std::copy_n(signal.begin() + std::ptrdiff_t(std::size_t(k) * ls), h, w.x.begin());
+        std::copy_n(coverage.begin() + std::ptrdiff_t(std::size_t(k) * ls), h, w.coverage.begin());
         line_edges(w, height, o.filter, o.mode, o.relative, epsilon);
         for (std::size_t y = 0; y < h; ++y) {
           if (w.coverage[y] == 0.0f) continue;
@@ -176,7 +193,8 @@ void normalize(const Channels& c, std::size_t texels, const GradientOptions& o, 
     for (float* channel : channels)
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
         const double e = channel[i];
-        channel[i] = e <= 0.0 ? 0.0f : float(std::min(1.0, o.gain * std::pow(e / scale, o.gamma)));
+        const double v = o.gamma == 1.0 ? e / scale : std::pow(e / scale, o.gamma);  // pow is slow
+        channel[i] = e <= 0.0 ? 0.0f : float(std::min(1.0, o.gain * v));
       }
   });
 }

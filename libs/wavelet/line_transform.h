@@ -8,6 +8,7 @@
 // its last sample repeated when N is odd. Internal header of lm::wavelet.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -110,6 +111,19 @@ void lift_forward(Filter filter, T* z, int pairs) {
 /// lifting steps out of every output read.
 inline constexpr int kLiftingMargin = 8;
 
+/// The longest filter (d20).
+inline constexpr int kMaxTaps = 20;
+
+/// z[k] = x_ext[k + base] for k in [0, length): the interior is copied, only
+/// the padding goes through extended_index (PyWavelets' periodization).
+template <class T>
+void fill_extended(const T* x, long n, Mode mode, long base, long length, T* z) {
+  const long begin = std::clamp(-base, 0L, length), end = std::clamp(n - base, begin, length);
+  for (long k = 0; k < begin; ++k) z[k] = x[extended_index(k + base, n, mode, true)];
+  std::copy(x + (begin + base), x + (end + base), z + begin);
+  for (long k = end; k < length; ++k) z[k] = x[extended_index(k + base, n, mode, true)];
+}
+
 /// One level of the decimated transform of x[0, n) into lo[0, m), hi[0, m),
 /// m = band_length(n, filter, mode), exactly as pywt.dwt. `z` is scratch.
 template <class T>
@@ -127,7 +141,7 @@ void dwt_line(const T* x, int n, Filter filter, Mode mode, T* lo, T* hi, std::ve
   long length = c0 + 2L * m - 2 - base + 1 + q;
   length += length % 2;
   z.resize(std::size_t(length));
-  for (long k = 0; k < length; ++k) z[std::size_t(k)] = x[extended_index(k + base, n, mode, true)];
+  fill_extended(x, n, mode, base, length, z.data());
   if (bank.is_lifting) {
     lift_forward(filter, z.data(), int(length / 2));
     const long kl = lifting_offset(filter), kh = lifting_offset_high(filter);
@@ -138,12 +152,17 @@ void dwt_line(const T* x, int n, Filter filter, Mode mode, T* lo, T* hi, std::ve
     }
     return;
   }
+  T tl[kMaxTaps], th[kMaxTaps];
+  for (int j = 0; j < f; ++j) {
+    tl[j] = T(bank.lo[std::size_t(j)]);
+    th[j] = T(bank.hi[std::size_t(j)]);
+  }
   for (int o = 0; o < m; ++o) {
     const T* end = z.data() + (c0 + 2L * o - base);
     T sl = 0, sh = 0;
     for (int j = 0; j < f; ++j) {
-      sl += T(bank.lo[std::size_t(j)]) * end[-j];
-      sh += T(bank.hi[std::size_t(j)]) * end[-j];
+      sl += tl[j] * end[-j];
+      sh += th[j] * end[-j];
     }
     lo[o] = sl;
     hi[o] = sh;
