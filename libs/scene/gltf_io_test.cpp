@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <iostream>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -464,6 +466,71 @@ TEST_F(GltfIo, BadInputsThrowNamingTheFile) {
   empty.j["scenes"] = Json::array({Json{{"nodes", {0}}}});
   write_text(dir / "empty.gltf", empty.text());
   expect_error_naming(file("empty.gltf"), "empty scene");
+}
+
+TEST_F(GltfIo, SidecarBufferAndExternalImageFollowTheFileToAnotherFolder) {
+  Builder b = rich_scene();
+  // The buffer as a sidecar .bin and the texture as a PNG file beside the .gltf.
+  std::ofstream(dir / "data.bin", std::ios::binary) << b.bin;
+  std::string png;
+  {
+    const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    uint32_t bits = 0;
+    int count = 0;
+    for (const char c : std::string(kRedBluePng)) {
+      if (c == '=') break;
+      bits = (bits << 6) | static_cast<uint32_t>(alphabet.find(c));
+      count += 6;
+      if (count >= 8) {
+        count -= 8;
+        png.push_back(static_cast<char>((bits >> count) & 0xFF));
+      }
+    }
+  }
+  std::ofstream(dir / "tex.png", std::ios::binary) << png;
+  Json j = b.j;
+  j["buffers"] = Json::array({Json{{"byteLength", b.bin.size()}, {"uri", "data.bin"}}});
+  j["images"] = Json::array({Json{{"uri", "tex.png"}}});
+  write_text(dir / "in.gltf", j.dump());
+  const Scene scene = read_scene(file("in.gltf"));
+  EXPECT_NEAR(scene.materials[0].albedo.z(), 0.5, 1e-12);  // the texture was found and averaged
+  fs::create_directories(dir / "sub");
+  write_scene(file("sub/out.gltf"), scene);
+  const Json after = read_json(file("sub/out.gltf"));
+  EXPECT_EQ(after["images"][0]["uri"], "../tex.png");
+  EXPECT_EQ(after["buffers"][0]["uri"].get<std::string>().rfind("data:", 0), 0u);  // embedded
+  const Scene again = read_scene(file("sub/out.gltf"));
+  EXPECT_NEAR(again.materials[0].albedo.z(), 0.5, 1e-12);
+  expect_same_meshes(scene, again);
+}
+
+// Runs `body` with file descriptor `fd` (0 or 1) redirected to `path`.
+template <class Body>
+void with_redirected(int fd, const std::string& path, Body body) {
+  std::fflush(nullptr);
+  const int saved = ::dup(fd);
+  FILE* file = std::fopen(path.c_str(), fd == 0 ? "rb" : "wb");
+  ASSERT_NE(file, nullptr);
+  ::dup2(::fileno(file), fd);
+  body();
+  std::cout.flush();
+  std::fflush(nullptr);
+  ::dup2(saved, fd);
+  ::close(saved);
+  std::fclose(file);
+  if (fd == 0) std::cin.clear();
+}
+
+TEST_F(GltfIo, DashReadsAndWritesGlbOnStandardStreams) {
+  Builder b = rich_scene();
+  write_text(dir / "in.gltf", b.text());
+  const Scene scene = read_scene(file("in.gltf"));
+  with_redirected(1, file("stdout.glb"), [&] { write_scene("-", scene); });
+  EXPECT_EQ(read_file_bytes(file("stdout.glb")).substr(0, 4), "glTF");
+  Scene from_stdin;
+  with_redirected(0, file("stdout.glb"), [&] { from_stdin = read_scene("-"); });
+  expect_same_meshes(scene, from_stdin);
+  EXPECT_EQ(from_stdin.source_path, "-");
 }
 
 TEST_F(GltfIo, FailedWriteLeavesNoFile) {

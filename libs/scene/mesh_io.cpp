@@ -23,14 +23,11 @@ struct PolyTraits : public OpenMesh::DefaultTraits {
 };
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<PolyTraits>;
 
+// Every time: OpenMesh's OM writer turns its log stream back on.
 void silence_openmesh() {
-  static const bool silenced = [] {
-    ::omerr().disable();
-    ::omlog().disable();
-    ::omout().disable();
-    return true;
-  }();
-  (void)silenced;
+  ::omerr().disable();
+  ::omlog().disable();
+  ::omout().disable();
 }
 
 // Twice the signed area of triangle abc in the 2D projection.

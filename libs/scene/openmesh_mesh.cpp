@@ -7,14 +7,11 @@ namespace lm::scene {
 namespace {
 
 // Libraries never print (STYLE.md §9): OpenMesh reports refused faces on omerr.
+// Every time: OpenMesh's OM writer turns its log stream back on.
 void silence_openmesh() {
-  static const bool silenced = [] {
-    ::omerr().disable();
-    ::omlog().disable();
-    ::omout().disable();
-    return true;
-  }();
-  (void)silenced;
+  ::omerr().disable();
+  ::omlog().disable();
+  ::omout().disable();
 }
 
 template <class Handle>
