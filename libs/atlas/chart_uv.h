@@ -1,0 +1,25 @@
+// A chart with its parameterization: the unit the packer places. UVs are in
+// chart space, metres (scaled so the chart's UV area equals its surface
+// area), before packing; after packing they are atlas UVs in [0, 1].
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace lm::atlas {
+
+struct ChartUV {
+  int mesh = -1;                                ///< index into Scene::meshes
+  std::vector<int> faces;                       ///< rows of Mesh::F
+  std::vector<std::array<int, 3>> corner_vertex;  ///< Mesh vertex at each corner of each face
+  std::vector<std::array<int, 3>> tri;          ///< local vertex of each corner, counter-clockwise
+  std::vector<Eigen::Vector3d> xyz;             ///< #local vertices: world positions, metres
+  std::vector<Eigen::Vector2d> uv;              ///< #local vertices: chart (metres) or atlas UVs
+
+  double surface_area() const;  ///< m²
+  double uv_area() const;       ///< signed, in the units of uv
+};
+
+}  // namespace lm::atlas

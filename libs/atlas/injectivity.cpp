@@ -1,0 +1,128 @@
+#include "atlas/injectivity.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/intersections.h>
+
+namespace lm::atlas {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_2;
+
+Point point(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
+
+std::uint64_t key(int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); }
+
+// Border half-edges (a, b): present in a triangle while (b, a) is not.
+std::vector<std::array<int, 2>> border_edges(const std::vector<std::array<int, 3>>& tri, bool& manifold) {
+  std::unordered_map<std::uint64_t, int> count;
+  count.reserve(tri.size() * 4);
+  for (const auto& t : tri)
+    for (int k = 0; k < 3; ++k) ++count[key(t[k], t[(k + 1) % 3])];
+  manifold = true;
+  std::vector<std::array<int, 2>> border;
+  for (const auto& t : tri)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (count[key(a, b)] > 1) manifold = false;
+      if (!count.count(key(b, a))) border.push_back({a, b});
+    }
+  return border;
+}
+
+}  // namespace
+
+int flipped_triangles(const std::vector<std::array<int, 3>>& tri, const std::vector<Eigen::Vector2d>& uv) {
+  int flipped = 0;
+  for (const auto& t : tri)
+    if (CGAL::orientation(point(uv[t[0]]), point(uv[t[1]]), point(uv[t[2]])) != CGAL::LEFT_TURN) ++flipped;
+  return flipped;
+}
+
+bool is_disk(const std::vector<std::array<int, 3>>& tri, int vertex_count) {
+  bool manifold = true;
+  const auto border = border_edges(tri, manifold);
+  if (!manifold || border.empty()) return false;
+  std::vector<int> next(vertex_count, -1);
+  std::vector<char> used(vertex_count, 0);
+  for (const auto& t : tri)
+    for (int v : t) used[v] = 1;
+  for (const auto& e : border) {
+    if (next[e[0]] >= 0) return false;  // two border loops meet at a vertex
+    next[e[0]] = e[1];
+  }
+  int length = 0;
+  for (int v = border[0][0];;) {
+    v = next[v];
+    ++length;
+    if (v < 0 || length > int(border.size())) return false;
+    if (v == border[0][0]) break;
+  }
+  if (length != int(border.size())) return false;  // more than one loop
+  const long long V = std::count(used.begin(), used.end(), 1);
+  const long long E = (3 * (long long)tri.size() + (long long)border.size()) / 2;
+  return V - E + (long long)tri.size() == 1;
+}
+
+bool overlaps_itself(const std::vector<std::array<int, 3>>& tri, const std::vector<Eigen::Vector2d>& uv) {
+  bool manifold = true;
+  const auto border = border_edges(tri, manifold);
+  // Angle sums: an interior vertex wound twice has about 4π around it.
+  std::vector<double> angle(uv.size(), 0);
+  std::vector<char> on_border(uv.size(), 0);
+  for (const auto& e : border) on_border[e[0]] = on_border[e[1]] = 1;
+  for (const auto& t : tri)
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d a = uv[t[(k + 1) % 3]] - uv[t[k]], b = uv[t[(k + 2) % 3]] - uv[t[k]];
+      angle[t[k]] += std::atan2(std::abs(a.x() * b.y() - a.y() * b.x()), a.dot(b));
+    }
+  for (size_t v = 0; v < uv.size(); ++v)
+    if (!on_border[v] && angle[v] > 3 * 3.14159265358979323846) return true;
+  if (border.size() < 3) return false;
+  // Border segments into a uniform grid, then exact tests of the pairs sharing a cell.
+  Eigen::Vector2d lo = uv[border[0][0]], hi = lo;
+  for (const auto& e : border) {
+    lo = lo.cwiseMin(uv[e[0]]);
+    hi = hi.cwiseMax(uv[e[0]]);
+  }
+  const int n = std::max(1, int(std::sqrt(double(border.size()))));
+  const Eigen::Vector2d size = (hi - lo).cwiseMax(Eigen::Vector2d::Constant(1e-300));
+  auto cell = [&](double x, double lo_x, double size_x) {
+    return std::clamp(int((x - lo_x) / size_x * n), 0, n - 1);
+  };
+  std::vector<std::vector<int>> grid(size_t(n) * n);
+  for (size_t i = 0; i < border.size(); ++i) {
+    const Eigen::Vector2d a = uv[border[i][0]], b = uv[border[i][1]];
+    const int x0 = cell(std::min(a.x(), b.x()), lo.x(), size.x()), x1 = cell(std::max(a.x(), b.x()), lo.x(), size.x());
+    const int y0 = cell(std::min(a.y(), b.y()), lo.y(), size.y()), y1 = cell(std::max(a.y(), b.y()), lo.y(), size.y());
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) grid[size_t(y) * n + x].push_back(int(i));
+  }
+  for (const auto& bucket : grid)
+    for (size_t i = 0; i < bucket.size(); ++i)
+      for (size_t j = i + 1; j < bucket.size(); ++j) {
+        const auto& e = border[bucket[i]];
+        const auto& f = border[bucket[j]];
+        const K::Segment_2 s(point(uv[e[0]]), point(uv[e[1]])), t(point(uv[f[0]]), point(uv[f[1]]));
+        const bool adjacent = e[0] == f[0] || e[0] == f[1] || e[1] == f[0] || e[1] == f[1];
+        if (!adjacent) {
+          if (CGAL::do_intersect(s, t)) return true;
+          continue;
+        }
+        // Adjacent border edges overlap only when they fold back onto each other.
+        const int shared = (e[0] == f[0] || e[0] == f[1]) ? e[0] : e[1];
+        const int a = e[0] == shared ? e[1] : e[0], b = f[0] == shared ? f[1] : f[0];
+        if (a == b) return true;
+        if (CGAL::orientation(point(uv[a]), point(uv[shared]), point(uv[b])) == CGAL::COLLINEAR &&
+            (uv[a] - uv[shared]).dot(uv[b] - uv[shared]) > 0)
+          return true;
+      }
+  return false;
+}
+
+}  // namespace lm::atlas

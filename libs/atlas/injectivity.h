@@ -1,0 +1,26 @@
+// Whether a chart's parameterization is one-to-one, decided with CGAL's
+// exact orientation predicates (Exact_predicates_inexact_constructions_kernel):
+// every triangle counter-clockwise in (u, v), the angles around every
+// interior vertex summing to one turn, and the border not crossing itself.
+// Together these make a disk's map injective.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace lm::atlas {
+
+/// Triangles whose UV orientation is not strictly counter-clockwise (u right, v up as numbers).
+int flipped_triangles(const std::vector<std::array<int, 3>>& tri, const std::vector<Eigen::Vector2d>& uv);
+
+/// True when the triangles form a topological disk: one border loop through
+/// distinct vertices, Euler characteristic 1, every edge in at most two faces.
+bool is_disk(const std::vector<std::array<int, 3>>& tri, int vertex_count);
+
+/// True when two non-adjacent border edges of the chart intersect in UV
+/// (exact predicate), or an interior vertex is wound more than once.
+bool overlaps_itself(const std::vector<std::array<int, 3>>& tri, const std::vector<Eigen::Vector2d>& uv);
+
+}  // namespace lm::atlas

@@ -1,0 +1,84 @@
+#include "atlas/keep_uv.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include <Eigen/Geometry>
+
+#include "core/error.h"
+
+namespace lm::atlas {
+namespace {
+
+int find(std::vector<int>& parent, int x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+}  // namespace
+
+KeptCharts charts_from_uvs(const scene::Scene& scene, int mesh_index) {
+  const scene::Mesh& mesh = scene.meshes[mesh_index];
+  const bool has1 = mesh.UV1.rows() == mesh.V.rows() && mesh.V.rows() > 0;
+  const bool has0 = mesh.UV0.rows() == mesh.V.rows() && mesh.V.rows() > 0;
+  if (!has1 && !has0) throw Error("mesh \"" + mesh.name + "\" has no TEXCOORD_1 or TEXCOORD_0 to keep");
+  const scene::MatrixX2d& UV = has1 ? mesh.UV1 : mesh.UV0;
+  const scene::MatrixX3d P = scene::world_positions(mesh);
+  const scene::MatrixX3i F = scene::world_faces(mesh);
+  // Weld vertices that agree in position and UV.
+  std::map<std::array<double, 5>, int> weld;
+  std::vector<int> welded(P.rows());
+  for (Eigen::Index v = 0; v < P.rows(); ++v)
+    welded[v] = weld.emplace(std::array<double, 5>{P(v, 0), P(v, 1), P(v, 2), UV(v, 0), UV(v, 1)}, int(weld.size()))
+                    .first->second;
+  KeptCharts out;
+  std::vector<int> faces;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = P.row(F(f, 0)), b = P.row(F(f, 1)), c = P.row(F(f, 2));
+    const double longest = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    if (!((b - a).cross(c - a).norm() > 2e-12 * longest)) {
+      ++out.degenerate_triangles;
+      continue;
+    }
+    faces.push_back(int(f));
+  }
+  std::vector<int> parent(faces.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  std::map<std::pair<int, int>, int> edge_face;
+  for (size_t i = 0; i < faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const int u = welded[F(faces[i], k)], v = welded[F(faces[i], (k + 1) % 3)];
+      auto [it, added] = edge_face.emplace(std::make_pair(std::min(u, v), std::max(u, v)), int(i));
+      if (!added) parent[find(parent, int(i))] = find(parent, it->second);
+    }
+  std::map<int, int> chart_of_root;
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const int root = find(parent, int(i));
+    auto [it, added] = chart_of_root.emplace(root, int(out.charts.size()));
+    if (added) out.charts.emplace_back().mesh = mesh_index;
+    ChartUV& c = out.charts[it->second];
+    const int f = faces[i];
+    std::array<int, 3> t{};  // a triangle soup: packing needs no shared vertices
+    for (int k = 0; k < 3; ++k) {
+      const int v = F(f, k);
+      t[k] = int(c.xyz.size());
+      c.xyz.emplace_back(P.row(v).transpose());
+      c.uv.emplace_back(UV(v, 0), UV(v, 1));
+    }
+    c.faces.push_back(f);
+    c.corner_vertex.push_back({F(f, 0), F(f, 1), F(f, 2)});
+    c.tri.push_back(t);
+  }
+  for (ChartUV& c : out.charts) {
+    const double a2 = std::abs(c.uv_area()), a3 = c.surface_area();
+    Eigen::Vector2d lo = c.uv[0], hi = c.uv[0];
+    for (const auto& p : c.uv) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    const double scale = a2 > 1e-300 ? std::sqrt(a3 / a2) : std::sqrt(a3) / std::max((hi - lo).norm(), 1e-300);
+    for (auto& p : c.uv) p = (p - lo) * scale;
+  }
+  return out;
+}
+
+}  // namespace lm::atlas

@@ -1,0 +1,33 @@
+// Chart packing: every chart at one texel density (texels per metre), its
+// footprint rasterized conservatively (raster.h) and grown by the padding,
+// placed largest first at the first free spot in row order (a bitmap
+// first-fit over texel rows; row free counts skip full rows at once),
+// trying 90° steps of both the chart's own orientation and its minimal-area
+// bounding box, and keeping the placement that reaches least far down. With
+// no density given, the largest density that fits the atlas is found by
+// bisection.
+#pragma once
+
+#include <vector>
+
+#include "atlas/chart_uv.h"
+
+namespace lm::atlas {
+
+struct PackOptions {
+  int resolution = 1024;       ///< atlas texels per side
+  int padding = 2;             ///< empty texels between the footprints of two charts
+  double texels_per_unit = 0;  ///< texels per metre; 0 = the largest that fits
+};
+
+struct PackResult {
+  double texels_per_unit = 0;
+  int attempts = 0;  ///< packings tried
+};
+
+/// Packs `charts` (chart-space UVs in metres) in place: their UVs become
+/// atlas UVs in [0, 1]. Throws lm::Error (no file name; the caller adds it)
+/// when the charts cannot fit at the given density, or at any density.
+PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& options);
+
+}  // namespace lm::atlas

@@ -1,0 +1,189 @@
+#include "atlas/parameterize.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <unordered_map>
+
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_parameterization/ARAP_parameterizer_3.h>
+#include <CGAL/Surface_mesh_parameterization/LSCM_parameterizer_3.h>
+#include <CGAL/Surface_mesh_parameterization/parameterize.h>
+#include <Eigen/Geometry>
+
+#include "atlas/injectivity.h"
+#include "atlas/stretch.h"
+
+namespace lm::atlas {
+namespace {
+
+namespace SMP = CGAL::Surface_mesh_parameterization;
+using Kernel = CGAL::Simple_cartesian<double>;
+using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+using VertexIndex = SurfaceMesh::Vertex_index;
+
+constexpr double kPi = 3.14159265358979323846;
+
+ChartUV make_chart(const Surface& s, int mesh, const std::vector<int>& faces) {
+  ChartUV c;
+  c.mesh = mesh;
+  std::unordered_map<int, int> local;
+  for (int f : faces) {
+    std::array<int, 3> t{};
+    int k = 0;
+    for (auto v : s.mesh.fv_range(scene::TriMesh::FaceHandle(f))) {
+      auto [it, added] = local.emplace(v.idx(), int(c.xyz.size()));
+      if (added) {
+        const auto p = s.mesh.point(v);
+        c.xyz.emplace_back(p[0], p[1], p[2]);
+      }
+      t[k++] = it->second;
+    }
+    c.faces.push_back(s.source_face[f]);
+    c.corner_vertex.push_back(s.corner[f]);
+    c.tri.push_back(t);
+  }
+  c.uv.assign(c.xyz.size(), Eigen::Vector2d::Zero());
+  return c;
+}
+
+Eigen::Vector3d mean_normal(const ChartUV& c) {
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  for (const auto& t : c.tri) n += (c.xyz[t[1]] - c.xyz[t[0]]).cross(c.xyz[t[2]] - c.xyz[t[0]]);
+  return n.normalized();
+}
+
+double max_normal_angle(const ChartUV& c, const Eigen::Vector3d& n) {
+  double lowest = 1;
+  for (const auto& t : c.tri)
+    lowest = std::min(lowest, (c.xyz[t[1]] - c.xyz[t[0]]).cross(c.xyz[t[2]] - c.xyz[t[0]]).normalized().dot(n));
+  return std::acos(std::clamp(lowest, -1.0, 1.0));
+}
+
+void project(ChartUV& c, const Eigen::Vector3d& n) {
+  const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  for (size_t v = 0; v < c.xyz.size(); ++v) c.uv[v] = {c.xyz[v].dot(e1), c.xyz[v].dot(e2)};
+}
+
+// Mirrors a clockwise map and scales it so that its UV area is its surface area.
+void normalize(ChartUV& c) {
+  double a = c.uv_area();
+  if (a < 0) {
+    for (auto& p : c.uv) p.x() = -p.x();
+    a = -a;
+  }
+  if (!(a > 0)) return;
+  const double scale = std::sqrt(c.surface_area() / a);
+  for (auto& p : c.uv) p *= scale;
+}
+
+bool is_injective(const ChartUV& c) { return flipped_triangles(c.tri, c.uv) == 0 && !overlaps_itself(c.tri, c.uv); }
+
+template <typename Parameterizer>
+bool cgal_map(ChartUV& c, const Parameterizer& parameterizer) {
+  SurfaceMesh sm;
+  std::vector<VertexIndex> vertex;
+  for (const auto& p : c.xyz) vertex.push_back(sm.add_vertex({p.x(), p.y(), p.z()}));
+  for (const auto& t : c.tri)
+    if (sm.add_face(vertex[t[0]], vertex[t[1]], vertex[t[2]]) == SurfaceMesh::null_face()) return false;
+  // is_disk held: the chart has exactly one border loop.
+  auto border = SurfaceMesh::null_halfedge();
+  for (auto h : sm.halfedges())
+    if (sm.is_border(h)) {
+      border = h;
+      break;
+    }
+  if (border == SurfaceMesh::null_halfedge()) return false;
+  auto uvmap = sm.add_property_map<VertexIndex, Kernel::Point_2>("v:uv").first;
+  if (SMP::parameterize(sm, parameterizer, border, uvmap) != SMP::OK) return false;
+  for (size_t v = 0; v < vertex.size(); ++v) {
+    const auto& p = uvmap[vertex[v]];
+    c.uv[v] = {p.x(), p.y()};
+    if (!std::isfinite(c.uv[v].x()) || !std::isfinite(c.uv[v].y())) return false;
+  }
+  normalize(c);
+  return is_injective(c);
+}
+
+// Maps the chart in place; false when no injective map was found.
+bool map_chart(ChartUV& c, const ParameterizeOptions& o, ParameterizeStats& stats) {
+  const Eigen::Vector3d n = mean_normal(c);
+  if (c.tri.size() == 1 || max_normal_angle(c, n) <= o.planar_angle_deg * kPi / 180) {
+    project(c, n);
+    normalize(c);
+    if (!is_injective(c)) return false;
+    ++stats.planar;
+    return true;
+  }
+  if (!is_disk(c.tri, int(c.xyz.size()))) return false;
+  if (!cgal_map(c, SMP::LSCM_parameterizer_3<SurfaceMesh>())) return false;
+  ++stats.lscm;
+  const double lscm_stretch = stretch(c).l2();
+  if (lscm_stretch > o.arap_above_stretch && int(c.tri.size()) <= o.arap_max_faces) {
+    ChartUV arap = c;
+    if (cgal_map(arap, SMP::ARAP_parameterizer_3<SurfaceMesh>()) && stretch(arap).l2() < lscm_stretch) {
+      c.uv = std::move(arap.uv);
+      --stats.lscm;
+      ++stats.arap;
+    }
+  }
+  return true;
+}
+
+// Splits a chart in two connected halves grown breadth-first from two far-apart faces.
+std::array<std::vector<int>, 2> split(const ChartUV& c, const std::vector<int>& faces) {
+  const size_t n = c.tri.size();
+  std::vector<Eigen::Vector3d> centre(n);
+  for (size_t f = 0; f < n; ++f) centre[f] = (c.xyz[c.tri[f][0]] + c.xyz[c.tri[f][1]] + c.xyz[c.tri[f][2]]) / 3;
+  auto farthest = [&](size_t from) {
+    size_t best = 0;
+    for (size_t f = 1; f < n; ++f)
+      if ((centre[f] - centre[from]).squaredNorm() > (centre[best] - centre[from]).squaredNorm()) best = f;
+    return best;
+  };
+  const size_t a = farthest(0);
+  size_t b = farthest(a);
+  if (b == a) b = (a + 1) % n;  // coincident faces
+  std::map<std::pair<int, int>, std::vector<int>> edge_faces;
+  for (size_t f = 0; f < n; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int u = c.tri[f][k], v = c.tri[f][(k + 1) % 3];
+      edge_faces[{std::min(u, v), std::max(u, v)}].push_back(int(f));
+    }
+  std::vector<int> side(n, -1);
+  std::deque<int> queue{int(a), int(b)};
+  side[a] = 0;
+  side[b] = 1;
+  while (!queue.empty()) {
+    const int f = queue.front();
+    queue.pop_front();
+    for (int k = 0; k < 3; ++k) {
+      const int u = c.tri[f][k], v = c.tri[f][(k + 1) % 3];
+      for (int g : edge_faces[{std::min(u, v), std::max(u, v)}])
+        if (side[g] < 0) {
+          side[g] = side[f];
+          queue.push_back(g);
+        }
+    }
+  }
+  std::array<std::vector<int>, 2> halves;
+  for (size_t f = 0; f < n; ++f) halves[side[f] < 0 ? 1 : side[f]].push_back(faces[f]);
+  return halves;
+}
+
+}  // namespace
+
+std::vector<ChartUV> parameterize_chart(const Surface& surface, int mesh, const std::vector<int>& faces,
+                                        const ParameterizeOptions& options, ParameterizeStats& stats) {
+  ChartUV chart = make_chart(surface, mesh, faces);
+  if (map_chart(chart, options, stats)) return {std::move(chart)};
+  ++stats.splits;
+  std::vector<ChartUV> result;
+  for (const auto& half : split(chart, faces))
+    for (auto& c : parameterize_chart(surface, mesh, half, options, stats)) result.push_back(std::move(c));
+  return result;
+}
+
+}  // namespace lm::atlas

@@ -1,0 +1,42 @@
+// What `unwrap --report` writes: chart counts, atlas coverage, Sander
+// stretch, texel density spread, seam length and time per phase.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "atlas/chart_uv.h"
+#include "atlas/parameterize.h"
+
+namespace lm::atlas {
+
+struct UnwrapReport {
+  int resolution = 0;
+  int padding = 0;
+  double texels_per_unit = 0;
+  int charts = 0;
+  ParameterizeStats methods;
+  int receiver_triangles = 0;
+  int degenerate_triangles = 0;  ///< left out, counted as a warning
+  int non_manifold_faces = 0;    ///< charted on their own
+  int pack_attempts = 0;
+  double coverage = 0;           ///< fraction of atlas texels whose centre is inside a chart triangle
+  double l2_stretch = 1;         ///< Sander et al. 2001, area-weighted, normalised
+  double linf_stretch = 1;
+  double density_min = 0;        ///< texels per metre, per triangle (area-weighted extremes)
+  double density_max = 0;
+  double density_cv = 0;         ///< area-weighted standard deviation / mean of per-triangle density
+  double seam_length = 0;        ///< metres of edges cut between two charts
+  double seconds_charts = 0, seconds_parameterize = 0, seconds_pack = 0, seconds_total = 0;
+};
+
+/// Fills coverage, stretch, density and seam length from packed charts.
+void measure_atlas(const std::vector<ChartUV>& charts, UnwrapReport& report);
+
+/// Fraction of a resolution² atlas's texels whose centre lies inside a triangle.
+double coverage(const std::vector<ChartUV>& charts, int resolution);
+
+/// The report as a JSON document.
+std::string report_json(const UnwrapReport& report);
+
+}  // namespace lm::atlas

@@ -1,0 +1,75 @@
+// unwrap: lightmap UVs (TEXCOORD_1) for every receiver triangle of a scene,
+// in one shared atlas at one texel density.
+#include <fstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "atlas/unwrap.h"
+#include "cli/run_tool.h"
+#include "core/atomic_write.h"
+#include "core/error.h"
+#include "scene/scene_io.h"
+
+namespace {
+
+struct Args {
+  std::string input, output, report;
+  lm::atlas::UnwrapOptions unwrap;
+};
+
+void add_options(CLI::App& app, Args& a) {
+  app.add_option("scene", a.input, "Input scene (.gltf, .glb, .obj, .ply, .off, .stl, .om)")->required();
+  app.add_option("-o,--output", a.output, "Output scene (.gltf or .glb; '-' = .glb to stdout)")->required();
+  app.add_option("--resolution", a.unwrap.pack.resolution, "Atlas texels per side")
+      ->check(CLI::Range(1, 32768))
+      ->capture_default_str();
+  app.add_option("--texels-per-unit", a.unwrap.pack.texels_per_unit,
+                 "Texels per metre (0 = the largest density that fits the atlas)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--padding", a.unwrap.pack.padding, "Empty texels between charts")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  app.add_option("--max-chart-angle", a.unwrap.charts.max_chart_angle_deg,
+                 "Largest angle between a face normal and its chart's mean normal, degrees")
+      ->check(CLI::Range(1.0, 89.0))
+      ->capture_default_str();
+  app.add_flag("--keep-uv", a.unwrap.keep_uv, "Keep the charts of TEXCOORD_1 (else TEXCOORD_0) and only repack them");
+  app.add_option("--report", a.report, "Write a JSON report (charts, coverage, stretch, density, seams, times)");
+}
+
+void warn_about(const lm::atlas::UnwrapReport& r) {
+  if (r.degenerate_triangles > 0)
+    lm::cli::warn(std::to_string(r.degenerate_triangles) + " degenerate (zero-area) triangles left out");
+  if (r.non_manifold_faces > 0)
+    lm::cli::warn(std::to_string(r.non_manifold_faces) + " triangles on non-manifold edges or vertices charted apart");
+}
+
+void run_unwrap(const Args& a) {
+  const lm::scene::Scene scene = lm::scene::read_scene(a.input);
+  lm::atlas::UnwrapResult result;
+  try {
+    result = lm::atlas::unwrap(scene, a.unwrap);
+  } catch (const lm::Error& e) {
+    throw lm::Error(a.input, e.what());
+  }
+  warn_about(result.report);
+  lm::scene::write_scene(a.output, result.scene);
+  if (!a.report.empty())
+    lm::write_atomically(a.report, [&](const std::string& path) {
+      std::ofstream out(path, std::ios::binary);
+      out << lm::atlas::report_json(result.report);
+      if (!out) throw lm::Error(a.report, "cannot write the report");
+    });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Lightmap UVs (TEXCOORD_1) for every receiver of a scene, packed in one atlas.\n"
+               "Example: unwrap scenes/demo.gltf -o demo-unwrapped.gltf --resolution 1024 --report unwrap.json"};
+  Args args;
+  add_options(app, args);
+  return lm::cli::run_tool(app, argc, argv, [&] { run_unwrap(args); });
+}
