@@ -120,6 +120,10 @@ TraceScene::TraceScene(const Positions& V, const Triangles& F) : impl_(std::make
 TraceScene::~TraceScene() = default;
 
 Hit TraceScene::intersect(const Ray& ray) const {
+  if (log_) {
+    std::lock_guard<std::mutex> lock(log_->mutex);
+    log_->closest.push_back(ray);
+  }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rayhit{};
@@ -138,6 +142,10 @@ Hit TraceScene::intersect(const Ray& ray) const {
 }
 
 bool TraceScene::occluded(const Ray& ray) const {
+  if (log_) {
+    std::lock_guard<std::mutex> lock(log_->mutex);
+    log_->occlusion.push_back(occlusion_ray(ray.origin, ray.direction, ray.tfar));
+  }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay r = to_rtc(ray);
@@ -147,6 +155,10 @@ bool TraceScene::occluded(const Ray& ray) const {
 
 void TraceScene::occluded(OcclusionRay* rays, std::size_t count, bool coherent) const {
   if (count == 0) return;
+  if (log_) {
+    std::lock_guard<std::mutex> lock(log_->mutex);
+    log_->occlusion.insert(log_->occlusion.end(), rays, rays + count);
+  }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;

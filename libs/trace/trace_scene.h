@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include <Eigen/Core>
@@ -49,6 +50,14 @@ inline bool is_blocked(const OcclusionRay& ray) { return ray.tfar < 0.0f; }
 /// An occlusion ray from `origin` along unit `direction` over [0, tfar].
 OcclusionRay occlusion_ray(const Vector3d& origin, const Vector3d& direction, double tfar);
 
+/// Every ray a scene traced, for replaying them in a bare Embree loop
+/// (scripts/bench/bake). Filled under a lock: for benchmarks, not for bakes.
+struct RayLog {
+  std::mutex mutex;
+  std::vector<Ray> closest;
+  std::vector<OcclusionRay> occlusion;  ///< as traced (before the hit marks them)
+};
+
 /// World-space triangles in one Embree scene. Not copyable; thread-safe for
 /// queries once constructed.
 class TraceScene {
@@ -77,11 +86,15 @@ class TraceScene {
   /// Length of the bounding-box diagonal, metres.
   double diagonal() const { return diagonal_; }
 
+  /// Appends every ray traced from now on to `log` (nullptr stops logging).
+  void log_rays(RayLog* log) { log_ = log; }
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   double offset_ = 0.0;
   double diagonal_ = 0.0;
+  RayLog* log_ = nullptr;
 };
 
 /// Moves a point off a surface with unit geometric normal `ng`, to the side
