@@ -1,0 +1,311 @@
+#include "relax/lattice.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "relax/shape.h"
+
+namespace lm::relax::detail {
+namespace {
+
+// Gutter cells keep their extent across the gutter: across (h) when a chart
+// texel lies within the padding more sideways than up or down, down (v) in
+// the other case; a cell near a chart corner keeps both. Along the gutter
+// they are as compliant as a flat chart cell, which is what keeps a
+// connected gutter network from freezing the layout.
+void classify_gutter(const Gradient& g, int padding, int x, int y, bool& rigid_h, bool& rigid_v) {
+  rigid_h = rigid_v = false;
+  for (int dy = -padding; dy <= padding; ++dy) {
+    const int yy = y + dy;
+    if (yy < 0 || yy >= g.height) continue;
+    for (int dx = -padding; dx <= padding; ++dx) {
+      const int xx = x + dx;
+      if (xx < 0 || xx >= g.width || !g.chart[std::size_t(yy) * std::size_t(g.width) + std::size_t(xx)]) continue;
+      if (std::abs(dx) >= std::abs(dy) && dx != 0) rigid_h = true;
+      if (std::abs(dy) >= std::abs(dx) && dy != 0) rigid_v = true;
+    }
+  }
+}
+
+struct CellSprings {
+  double mass_h = 1, mass_v = 1;
+  bool rigid_h = false, rigid_v = false;
+  bool chart = false;
+  double energy[4] = {0, 0, 0, 0};  // N, E, S, W
+};
+
+CellSprings cell_springs(const Gradient& g, const RelaxOptions& o, int x, int y) {
+  const std::size_t c = std::size_t(y) * std::size_t(g.width) + std::size_t(x);
+  CellSprings s;
+  if (g.chart[c]) {
+    s.chart = true;
+    s.energy[0] = g.north[c];
+    s.energy[1] = g.east[c];
+    s.energy[2] = g.south[c];
+    s.energy[3] = g.west[c];
+    const double total = (s.energy[0] + s.energy[1] + s.energy[2] + s.energy[3]) / 4.0;
+    const double across = o.directional ? (s.energy[1] + s.energy[3]) / 2.0 : total;
+    const double down = o.directional ? (s.energy[0] + s.energy[2]) / 2.0 : total;
+    s.mass_h = 1.0 + o.gain * across;
+    s.mass_v = 1.0 + o.gain * down;
+    return s;
+  }
+  classify_gutter(g, o.padding, x, y, s.rigid_h, s.rigid_v);
+  if (!s.rigid_h && !s.rigid_v) s.mass_h = s.mass_v = o.empty_mass;
+  return s;
+}
+
+}  // namespace
+
+Lattice fine_lattice(const Gradient& g, const RelaxOptions& o) {
+  const int ring = o.boundary == Boundary::Ring ? 1 : 0;
+  Lattice L;
+  L.W = g.width + 2 * ring;
+  L.H = g.height + 2 * ring;
+  L.channels = o.directional ? 4 : 1;
+  L.x0 = -ring;
+  L.y0 = -ring;
+  L.x1 = g.width + ring;
+  L.y1 = g.height + ring;
+  L.clamp_border = o.boundary == Boundary::Same;
+  const std::size_t cells = L.cells();
+  L.energy.assign(cells * std::size_t(L.channels), 0.0);
+  L.chart.assign(cells, 0);
+  L.rest_h.assign(cells, 1.0);
+  L.rest_v.assign(cells, 1.0);
+  L.comp_h.assign(cells, 1.0);
+  L.comp_v.assign(cells, 1.0);
+  L.rigid_h.assign(cells, 0);
+  L.rigid_v.assign(cells, 0);
+
+  std::vector<double> mass_h(cells), mass_v(cells);
+  tbb::parallel_for(0, L.H, [&](int j) {
+    for (int i = 0; i < L.W; ++i) {
+      // Ring cells copy the springs of the border cell beside them and stay
+      // adiabatic (no chart, no energy).
+      const int gx = std::clamp(i - ring, 0, g.width - 1), gy = std::clamp(j - ring, 0, g.height - 1);
+      const bool in_ring = gx != i - ring || gy != j - ring;
+      const CellSprings s = cell_springs(g, o, gx, gy);
+      const std::size_t c = L.cell(i, j);
+      mass_h[c] = s.mass_h;
+      mass_v[c] = s.mass_v;
+      L.rigid_h[c] = s.rigid_h;
+      L.rigid_v[c] = s.rigid_v;
+      if (in_ring || !s.chart) continue;
+      L.chart[c] = 1;
+      if (L.channels == 1) {
+        L.energy[c] = (s.energy[0] + s.energy[1] + s.energy[2] + s.energy[3]) / 4.0;
+      } else {
+        for (int k = 0; k < 4; ++k) L.energy[std::size_t(k) * cells + c] = s.energy[k];
+      }
+    }
+  });
+
+  // Rest extents are the masses normalised to a mean of one texel over the
+  // compliant cells, so that they fill the domain; rigid cells rest at one
+  // texel with `rigidity` times the stiffness of a flat cell.
+  auto normalise = [&](const std::vector<double>& mass, const std::vector<std::uint8_t>& rigid,
+                       std::vector<double>& rest, std::vector<double>& comp) {
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t c = 0; c < cells; ++c)
+      if (!rigid[c]) sum += mass[c], ++count;
+    const double mean = count ? sum / double(count) : 1.0;
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (rigid[c]) {
+        rest[c] = 1.0;
+        comp[c] = 1.0 / o.rigidity;
+      } else {
+        rest[c] = std::clamp(mass[c] / mean, o.min_scale, o.max_scale);
+        comp[c] = rest[c];
+      }
+    }
+  };
+  normalise(mass_h, L.rigid_h, L.rest_h, L.comp_h);
+  normalise(mass_v, L.rigid_v, L.rest_v, L.comp_v);
+
+  L.x.resize(L.nodes());
+  L.y.resize(L.nodes());
+  L.kind.assign(L.nodes(), kFree);
+  for (int j = 0; j <= L.H; ++j) {
+    for (int i = 0; i <= L.W; ++i) {
+      const std::size_t n = L.node(i, j);
+      L.x[n] = L.x0 + i;
+      L.y[n] = L.y0 + j;
+      std::uint8_t k = kFree;
+      const bool left_right = i == 0 || i == L.W, top_bottom = j == 0 || j == L.H;
+      if (left_right && top_bottom) {
+        k = kHeld;
+      } else if (!L.clamp_border) {
+        if (left_right) k |= kHoldX;
+        if (top_bottom) k |= kHoldY;
+      }
+      L.kind[n] = k;
+    }
+  }
+  derive_edges(L);
+  update_geometry(L);
+  return L;
+}
+
+void derive_edges(Lattice& L) {
+  const int W = L.W, H = L.H;
+  L.eh_rest.assign(std::size_t(W) * std::size_t(H + 1), 1.0);
+  L.eh_w.assign(L.eh_rest.size(), 1.0);
+  L.ev_rest.assign(std::size_t(W + 1) * std::size_t(H), 1.0);
+  L.ev_w.assign(L.ev_rest.size(), 1.0);
+  // An edge takes the springs of the cells beside it; a rigid cell's spring
+  // wins, so that a gutter keeps its extent on both of its edges.
+  auto combine = [](int count, const std::size_t* c, const std::vector<double>& rest, const std::vector<double>& comp,
+                    const std::vector<std::uint8_t>& rigid, double& r, double& w) {
+    double rs = 0, cs = 0;
+    int n = 0;
+    for (int pass = 0; pass < 2 && n == 0; ++pass)
+      for (int k = 0; k < count; ++k)
+        if (pass == 1 || rigid[c[k]]) rs += rest[c[k]], cs += comp[c[k]], ++n;
+    r = rs / n;
+    w = double(n) / cs;
+  };
+  for (int j = 0; j <= H; ++j) {
+    for (int i = 0; i < W; ++i) {
+      std::size_t c[2] = {0, 0};
+      int count = 0;
+      if (j > 0) c[count++] = L.cell(i, j - 1);
+      if (j < H) c[count++] = L.cell(i, j);
+      const std::size_t e = std::size_t(j) * std::size_t(W) + std::size_t(i);
+      combine(count, c, L.rest_h, L.comp_h, L.rigid_h, L.eh_rest[e], L.eh_w[e]);
+    }
+  }
+  for (int j = 0; j < H; ++j) {
+    for (int i = 0; i <= W; ++i) {
+      std::size_t c[2] = {0, 0};
+      int count = 0;
+      if (i > 0) c[count++] = L.cell(i - 1, j);
+      if (i < W) c[count++] = L.cell(i, j);
+      const std::size_t e = std::size_t(j) * std::size_t(W + 1) + std::size_t(i);
+      combine(count, c, L.rest_v, L.comp_v, L.rigid_v, L.ev_rest[e], L.ev_w[e]);
+    }
+  }
+}
+
+void update_geometry(Lattice& L) {
+  L.area.resize(L.cells());
+  L.safe.resize(L.cells());
+  tbb::parallel_for(0, L.H, [&](int j) {
+    for (int i = 0; i < L.W; ++i) {
+      const Shape s = cell_shape(L, L.x, L.y, i, j);
+      L.area[L.cell(i, j)] = s.area;
+      L.safe[L.cell(i, j)] = s.safe;
+    }
+  });
+}
+
+Lattice coarsen(const Lattice& f) {
+  Lattice c;
+  c.W = (f.W + 1) / 2;
+  c.H = (f.H + 1) / 2;
+  c.channels = f.channels;
+  c.x0 = f.x0, c.y0 = f.y0, c.x1 = f.x1, c.y1 = f.y1;
+  c.nominal_area = 4.0 * f.nominal_area;
+  c.clamp_border = f.clamp_border;
+  const std::size_t cells = c.cells(), fcells = f.cells();
+  c.energy.assign(cells * std::size_t(c.channels), 0.0);
+  c.chart.assign(cells, 0);
+  c.rest_h.assign(cells, 0.0);
+  c.rest_v.assign(cells, 0.0);
+  c.comp_h.assign(cells, 0.0);
+  c.comp_v.assign(cells, 0.0);
+  c.rigid_h.assign(cells, 0);
+  c.rigid_v.assign(cells, 0);
+  for (int J = 0; J < c.H; ++J) {
+    for (int I = 0; I < c.W; ++I) {
+      const std::size_t C = c.cell(I, J);
+      const int i0 = 2 * I, i1 = std::min(2 * I + 2, f.W), j0 = 2 * J, j1 = std::min(2 * J + 2, f.H);
+      // Across: the children of a row are springs in series (rest and
+      // compliance add), the rows side by side share the load (rest
+      // averaged, compliance divided by their count), so that the coarse
+      // springs store the energy of the fine ones under a smooth stretch.
+      for (int j = j0; j < j1; ++j)
+        for (int i = i0; i < i1; ++i) {
+          const std::size_t F = f.cell(i, j);
+          c.rest_h[C] += f.rest_h[F] / (j1 - j0);
+          c.comp_h[C] += f.comp_h[F] / double((j1 - j0) * (j1 - j0));
+          c.rest_v[C] += f.rest_v[F] / (i1 - i0);
+          c.comp_v[C] += f.comp_v[F] / double((i1 - i0) * (i1 - i0));
+          c.rigid_h[C] |= f.rigid_h[F];
+          c.rigid_v[C] |= f.rigid_v[F];
+          c.chart[C] |= f.chart[F];
+          for (int k = 0; k < c.channels; ++k)
+            c.energy[std::size_t(k) * cells + C] += f.energy[std::size_t(k) * fcells + F];
+        }
+    }
+  }
+  c.x.resize(c.nodes());
+  c.y.resize(c.nodes());
+  c.kind.resize(c.nodes());
+  for (int J = 0; J <= c.H; ++J)
+    for (int I = 0; I <= c.W; ++I) {
+      const std::size_t n = f.node(std::min(2 * I, f.W), std::min(2 * J, f.H));
+      c.x[c.node(I, J)] = f.x[n];
+      c.y[c.node(I, J)] = f.y[n];
+      c.kind[c.node(I, J)] = f.kind[n];
+    }
+  derive_edges(c);
+  update_geometry(c);
+  return c;
+}
+
+void prolong(const Lattice& c, Lattice& f) {
+  auto locate = [](int i, int fine_n, int coarse_cells, int& I, double& t) {
+    I = std::min(i / 2, coarse_cells - 1);
+    const int a = 2 * I, b = std::min(2 * I + 2, fine_n);
+    t = double(i - a) / double(b - a);
+  };
+  tbb::parallel_for(0, f.H + 1, [&](int j) {
+    int J;
+    double ty;
+    locate(j, f.H, c.H, J, ty);
+    for (int i = 0; i <= f.W; ++i) {
+      int I;
+      double tx;
+      locate(i, f.W, c.W, I, tx);
+      const std::size_t a = c.node(I, J), b = c.node(I + 1, J), d = c.node(I, J + 1), e = c.node(I + 1, J + 1);
+      const std::size_t n = f.node(i, j);
+      const double x = (1 - ty) * ((1 - tx) * c.x[a] + tx * c.x[b]) + ty * ((1 - tx) * c.x[d] + tx * c.x[e]);
+      const double y = (1 - ty) * ((1 - tx) * c.y[a] + tx * c.y[b]) + ty * ((1 - tx) * c.y[d] + tx * c.y[e]);
+      if (!(f.kind[n] & kHoldX)) f.x[n] = x;
+      if (!(f.kind[n] & kHoldY)) f.y[n] = y;
+    }
+  });
+  update_geometry(f);
+  const std::size_t cells = c.cells(), fcells = f.cells();
+  tbb::parallel_for(0, c.H, [&](int J) {
+    for (int I = 0; I < c.W; ++I) {
+      const std::size_t C = c.cell(I, J);
+      const int i0 = 2 * I, i1 = std::min(2 * I + 2, f.W), j0 = 2 * J, j1 = std::min(2 * J + 2, f.H);
+      double area = 0.0;
+      for (int j = j0; j < j1; ++j)
+        for (int i = i0; i < i1; ++i)
+          if (f.chart[f.cell(i, j)]) area += f.area[f.cell(i, j)];
+      for (int k = 0; k < f.channels; ++k) {
+        const double E = c.energy[std::size_t(k) * cells + C];
+        for (int j = j0; j < j1; ++j)
+          for (int i = i0; i < i1; ++i) {
+            const std::size_t F = f.cell(i, j);
+            f.energy[std::size_t(k) * fcells + F] = f.chart[F] ? E * (f.area[F] / area) : 0.0;
+          }
+      }
+    }
+  });
+}
+
+double total_energy(const Lattice& L) {
+  double sum = 0.0;
+  for (double e : L.energy) sum += e;
+  return sum;
+}
+
+}  // namespace lm::relax::detail

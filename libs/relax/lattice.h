@@ -1,0 +1,66 @@
+// The lattice one level of the automaton runs on (docs/relax.md §1): W×H
+// cells, (W+1)×(H+1) nodes, positions in texels of the finest level, the
+// cells' energies and the springs set at start from their initial energy.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "relax/relax.h"
+
+namespace lm::relax::detail {
+
+/// Which coordinates of a node are held.
+enum NodeKind : std::uint8_t { kFree = 0, kHoldX = 1, kHoldY = 2, kHeld = 3 };
+
+struct Lattice {
+  int W = 0, H = 0;        ///< cells across and down
+  int channels = 1;        ///< 1 (total energy) or 4 (N, E, S, W)
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< the domain nodes stay in, texels
+  double nominal_area = 1; ///< area of a cell at rest, texels
+  bool clamp_border = false;  ///< Boundary::Same: border nodes move freely, clamped to the domain
+
+  std::vector<double> x, y;            ///< node positions, (W+1)(H+1)
+  std::vector<std::uint8_t> kind;      ///< NodeKind per node
+  std::vector<double> energy;          ///< channels × cells, channel-major
+  std::vector<std::uint8_t> chart;     ///< cell exchanges energy
+  std::vector<double> area;            ///< cell area, texels (kept in step with x, y)
+  std::vector<double> safe;            ///< smallest corner-triangle altitude of the cell, texels
+
+  /// Springs set at start: rest extent and compliance of each cell across
+  /// (h) and down (v); rigid cells are gutter whose extent is kept.
+  std::vector<double> rest_h, comp_h, rest_v, comp_v;
+  std::vector<std::uint8_t> rigid_h, rigid_v;
+  /// Per-edge springs derived from the cells: horizontal edges W×(H+1)
+  /// (edge (i, j) joins nodes (i, j), (i+1, j)), vertical edges (W+1)×H.
+  std::vector<double> eh_rest, eh_w, ev_rest, ev_w;
+
+  std::size_t cells() const { return std::size_t(W) * std::size_t(H); }
+  std::size_t nodes() const { return std::size_t(W + 1) * std::size_t(H + 1); }
+  std::size_t node(int i, int j) const { return std::size_t(j) * std::size_t(W + 1) + std::size_t(i); }
+  std::size_t cell(int i, int j) const { return std::size_t(j) * std::size_t(W) + std::size_t(i); }
+};
+
+/// The finest lattice of `g` at rest (ring: one more cell on every side).
+Lattice fine_lattice(const Gradient& g, const RelaxOptions& o);
+
+/// Derives the per-edge springs from the per-cell springs.
+void derive_edges(Lattice& L);
+
+/// Recomputes area and safe altitude of every cell from the nodes.
+void update_geometry(Lattice& L);
+
+/// A lattice of ceil(W/2)×ceil(H/2) cells at rest whose springs and
+/// energies aggregate 2×2 blocks of `fine`.
+Lattice coarsen(const Lattice& fine);
+
+/// Sets `fine`'s nodes from `coarse`'s (bilinear in each coarse cell, which
+/// keeps every sub-cell strictly convex) and spreads each coarse cell's
+/// energy over its chart children in proportion to their areas.
+void prolong(const Lattice& coarse, Lattice& fine);
+
+/// Total energy (all channels), summed in a fixed order.
+double total_energy(const Lattice& L);
+
+}  // namespace lm::relax::detail

@@ -1,0 +1,260 @@
+#include "relax/relax.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/error.h"
+#include "relax/automaton.h"
+#include "relax/frames.h"
+#include "relax/lattice.h"
+#include "relax/multigrid.h"
+
+namespace lm::relax {
+namespace {
+
+using detail::Automaton;
+using detail::Lattice;
+
+// Partial steps (only active tiles) are interleaved with a full step every
+// kFullEvery steps; only a full step can declare convergence.
+constexpr int kFullEvery = 16;
+// The multi-resolution schedule coarsens until the lattice is this small.
+constexpr int kCoarsest = 8;
+// Automaton steps after each coarse-grid correction.
+constexpr int kCycleSteps = 4;
+
+void check_options(const RelaxOptions& o) {
+  auto fail = [](const std::string& what) { throw Error("relax: " + what); };
+  if (o.max_steps < 0) fail("--steps must be >= 0");
+  if (!(o.epsilon > 0)) fail("--epsilon must be > 0");
+  if (!(o.tolerance > 0)) fail("--tolerance must be > 0");
+  if (!(o.transfer > 0) || o.transfer > detail::kMaxTransfer)
+    fail("--transfer must be in (0, 1/8] (the stability bound, docs/relax.md)");
+  if (!(o.gain >= 0) || !std::isfinite(o.gain)) fail("--gain must be >= 0");
+  if (!(o.empty_mass > 0)) fail("--empty-mass must be > 0");
+  if (o.padding < 0 || o.padding > 16) fail("--padding must be in [0, 16]");
+  if (!(o.rigidity >= 1)) fail("--rigidity must be >= 1");
+  if (!(o.min_scale > 0) || o.min_scale > 1) fail("--min-scale must be in (0, 1]");
+  if (!(o.max_scale >= 1) || !std::isfinite(o.max_scale)) fail("--max-scale must be >= 1");
+  if (o.frame_every < 0) fail("--every must be >= 0");
+}
+
+struct Runner {
+  const RelaxOptions& o;
+  double reference = 1.0;  // density shown white in frames
+  int steps = 0;
+
+  detail::StepParams params(const Lattice& L) const {
+    detail::StepParams p;
+    p.transfer = o.transfer;
+    p.dynamic = o.dynamic;
+    p.min_area = o.min_scale * L.nominal_area;
+    p.max_area = o.max_scale * L.nominal_area;
+    p.epsilon = o.epsilon;
+    p.tolerance = o.tolerance;
+    return p;
+  }
+
+  // Runs `L` until it settles or the budget is spent; returns the last full step's stats.
+  void after_step(const Lattice& L) {
+    ++steps;
+    if (o.on_step) o.on_step(steps, o.max_steps);
+    if (o.frame_every > 0 && o.on_frame && steps % o.frame_every == 0)
+      o.on_frame(steps, detail::render_lattice(L, reference));
+  }
+
+  // Multi-resolution: cycles of a coarse-grid correction of the springs
+  // (levels[l+1 ...]) followed by automaton steps, the first partial (only
+  // active tiles), the last full, until a full step finds the lattice settled.
+  detail::StepStats settle_cycles(std::vector<Lattice>& levels, std::size_t l, bool& converged) {
+    Lattice& L = levels[l];
+    Automaton automaton(L, params(L));
+    detail::StepStats last;
+    converged = false;
+    std::vector<double> rx, ry, dx, dy;
+    while (steps < o.max_steps) {
+      if (l + 1 < levels.size()) {
+        detail::spring_residual(L, rx, ry);
+        detail::coarse_correction(levels, l, rx, ry, dx, dy);
+        const double alpha = detail::optimal_step(L, rx, ry, dx, dy);
+        for (std::size_t n = 0; n < dx.size(); ++n) dx[n] *= alpha, dy[n] *= alpha;
+        automaton.displace(dx, dy);
+      }
+      for (int k = 0; k < kCycleSteps && steps < o.max_steps; ++k) {
+        const bool full = k == kCycleSteps - 1;
+        const detail::StepStats s = automaton.step(full);
+        after_step(L);
+        if (full) last = s;
+      }
+      if (last.residual < o.epsilon && last.move < o.tolerance) {
+        converged = true;
+        break;
+      }
+    }
+    return last;
+  }
+
+  detail::StepStats settle(Lattice& L, bool skip, bool& converged) {
+    Automaton automaton(L, params(L));
+    detail::StepStats last;
+    converged = false;
+    int local = 0;
+    bool idle = false;
+    while (steps < o.max_steps) {
+      const bool full = !skip || local % kFullEvery == 0 || idle;
+      const detail::StepStats s = automaton.step(full);
+      ++local;
+      idle = skip && !full && automaton.processed_fraction() == 0.0;
+      after_step(L);
+      if (full) {
+        last = s;
+        if (s.residual < o.epsilon && s.move < o.tolerance) {
+          converged = true;
+          break;
+        }
+      }
+    }
+    return last;
+  }
+};
+
+// Ring: the original border nodes are put back on the border by an affine
+// map of every row (x) and then of every column (y) that sends the row's
+// (column's) two border nodes to 0 and W (0 and H).
+void put_back_border(std::vector<double>& x, std::vector<double>& y, int W, int H) {
+  auto n = [&](int i, int j) { return std::size_t(j) * std::size_t(W + 1) + std::size_t(i); };
+  for (int j = 0; j <= H; ++j) {
+    const double a = x[n(0, j)], b = x[n(W, j)];
+    for (int i = 0; i <= W; ++i) x[n(i, j)] = i == 0 ? 0.0 : i == W ? double(W) : std::clamp((x[n(i, j)] - a) * W / (b - a), 0.0, double(W));
+  }
+  for (int i = 0; i <= W; ++i) {
+    const double a = y[n(i, 0)], b = y[n(i, H)];
+    for (int j = 0; j <= H; ++j) y[n(i, j)] = j == 0 ? 0.0 : j == H ? double(H) : std::clamp((y[n(i, j)] - a) * H / (b - a), 0.0, double(H));
+  }
+}
+
+}  // namespace
+
+Gradient gradient_from_image(const Image& image, const std::string& path) {
+  for (const char* name : {"R", "G", "B", "A", "mask"})
+    if (!image.has_channel(name))
+      throw Error(path, std::string("not a gradient EXR: no channel \"") + name + "\" (expected R, G, B, A, mask)");
+  if (image.width <= 0 || image.height <= 0) throw Error(path, "empty gradient");
+  Gradient g;
+  g.width = image.width;
+  g.height = image.height;
+  const std::size_t n = image.texel_count();
+  const char* names[4] = {"R", "G", "B", "A"};
+  std::vector<float>* out[4] = {&g.north, &g.east, &g.south, &g.west};
+  for (int k = 0; k < 4; ++k) {
+    const std::vector<float>& t = image.channel(names[k]).texels;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(t[i]))
+        throw Error(path, std::string("channel ") + names[k] + " is not finite at texel (" + std::to_string(i % std::size_t(g.width)) + ", " + std::to_string(i / std::size_t(g.width)) + ")");
+      if (t[i] < 0.0f)
+        throw Error(path, std::string("negative energy in channel ") + names[k] + " at texel (" + std::to_string(i % std::size_t(g.width)) + ", " + std::to_string(i / std::size_t(g.width)) + ")");
+      if (t[i] > 1.0f)
+        throw Error(path, std::string("energy above 1 in channel ") + names[k] + " at texel (" + std::to_string(i % std::size_t(g.width)) + ", " + std::to_string(i / std::size_t(g.width)) + ")");
+    }
+    *out[k] = t;
+  }
+  const std::vector<float>& mask = image.channel("mask").texels;
+  g.chart.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(mask[i]) || mask[i] < 0.0f || mask[i] > 1.0f)
+      throw Error(path, "mask outside [0, 1] at texel (" + std::to_string(i % std::size_t(g.width)) + ", " + std::to_string(i / std::size_t(g.width)) + ")");
+    g.chart[i] = mask[i] >= 0.5f;
+  }
+  return g;
+}
+
+RelaxResult relax(const Gradient& g, const RelaxOptions& o) {
+  check_options(o);
+  if (g.width <= 0 || g.height <= 0) throw Error("relax: empty gradient");
+  Runner runner{o};
+  std::vector<Lattice> levels;
+  levels.push_back(detail::fine_lattice(g, o));
+  runner.reference = 0.0;
+  {
+    const Lattice& f = levels.front();
+    for (std::size_t c = 0; c < f.cells(); ++c) {
+      double e = 0.0;
+      for (int k = 0; k < f.channels; ++k) e += f.energy[std::size_t(k) * f.cells() + c];
+      runner.reference = std::max(runner.reference, e);
+    }
+  }
+  RelaxResult r;
+  r.energy_initial = detail::total_energy(levels.front());
+  if (o.schedule == Schedule::Multires)
+    while (std::min(levels.back().W, levels.back().H) > kCoarsest) levels.push_back(detail::coarsen(levels.back()));
+
+  detail::StepStats last;
+  bool converged = false;
+  for (std::size_t l = levels.size(); l-- > 0;) {
+    if (l + 1 < levels.size()) detail::prolong(levels[l + 1], levels[l]);
+    const int before = runner.steps;
+    last = o.schedule == Schedule::Plain ? runner.settle(levels[l], false, converged)
+                                         : runner.settle_cycles(levels, l, converged);
+    r.level_steps.push_back(runner.steps - before);
+  }
+  Lattice& f = levels.front();
+  r.steps = runner.steps;
+  r.residual = last.residual;
+  r.move = last.move;
+  r.converged = converged;
+  r.energy_final = detail::total_energy(f);
+  r.energy_drift = r.energy_initial > 0 ? std::abs(r.energy_final - r.energy_initial) / r.energy_initial : 0.0;
+
+  // The result on the gradient's own lattice (the ring dropped).
+  const int ring = o.boundary == Boundary::Ring ? 1 : 0;
+  const int W = g.width, H = g.height;
+  r.width = W;
+  r.height = H;
+  std::vector<double> x(std::size_t(W + 1) * std::size_t(H + 1)), y(x.size());
+  for (int j = 0; j <= H; ++j)
+    for (int i = 0; i <= W; ++i) {
+      const std::size_t m = f.node(i + ring, j + ring), n = std::size_t(j) * std::size_t(W + 1) + std::size_t(i);
+      x[n] = f.x[m];
+      y[n] = f.y[m];
+    }
+  if (ring) put_back_border(x, y, W, H);
+  r.u.resize(x.size());
+  r.v.resize(x.size());
+  for (std::size_t n = 0; n < x.size(); ++n) {
+    r.u[n] = x[n] / W;
+    r.v[n] = y[n] / H;
+  }
+  r.rigid_h.resize(std::size_t(W) * std::size_t(H));
+  r.rigid_v.resize(r.rigid_h.size());
+  r.cell_energy.assign(r.rigid_h.size(), 0.0);
+  r.min_scale = std::numeric_limits<double>::infinity();
+  r.max_scale = 0.0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      const std::size_t c = std::size_t(j) * std::size_t(W) + std::size_t(i), m = f.cell(i + ring, j + ring);
+      r.rigid_h[c] = f.rigid_h[m];
+      r.rigid_v[c] = f.rigid_v[m];
+      for (int k = 0; k < f.channels; ++k) r.cell_energy[c] += f.energy[std::size_t(k) * f.cells() + m];
+      auto at = [&](int a, int b) { return std::size_t(b) * std::size_t(W + 1) + std::size_t(a); };
+      const std::size_t p0 = at(i, j), p1 = at(i + 1, j), p2 = at(i + 1, j + 1), p3 = at(i, j + 1);
+      const double area = 0.5 * ((x[p2] - x[p0]) * (y[p3] - y[p1]) - (y[p2] - y[p0]) * (x[p3] - x[p1]));
+      r.min_scale = std::min(r.min_scale, area);
+      r.max_scale = std::max(r.max_scale, area);
+    }
+  return r;
+}
+
+Image warp_image(const RelaxResult& r) {
+  Image image(r.width + 1, r.height + 1, {"u", "v"}, 0.0f);
+  float* u = image.channel("u").texels.data();
+  float* v = image.channel("v").texels.data();
+  for (std::size_t n = 0; n < r.u.size(); ++n) {
+    u[n] = float(r.u[n]);
+    v[n] = float(r.v[n]);
+  }
+  return image;
+}
+
+}  // namespace lm::relax

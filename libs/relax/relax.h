@@ -1,0 +1,100 @@
+// relax: the cellular automaton of METHOD.md §3 that redistributes lightmap
+// texels toward light/shadow transitions. One cell per texel of a gradient
+// EXR (CONVENTIONS.md "Gradient EXR files"); the result is a warp of the unit
+// square ((W+1)×(H+1) nodes, CONVENTIONS.md "Warp EXR files") in which cells
+// that started with high transition energy have expanded and flat, empty
+// parts have been compressed. The model, its rules and its bounds are
+// written down in docs/relax.md.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/image.h"
+
+namespace lm::relax {
+
+/// The method's three treatments of the lattice border.
+enum class Boundary {
+  Same,     ///< border nodes follow the same rule, clamped into [0, 1]²
+  Special,  ///< border nodes slide only along the border
+  Ring,     ///< an extra ring of cells, dropped after relaxation, border put back on [0, 1]
+};
+
+/// How the steps are scheduled; both reach the same equilibrium.
+enum class Schedule {
+  Plain,     ///< the reference: every step updates every cell of the full lattice
+  Multires,  ///< settle a coarse lattice, prolong, refine; skip settled tiles
+};
+
+/// The gradient as the automaton sees it: four directional energies per
+/// cell in [0, 1] (N, E, S, W = the R, G, B, A channels) and chart coverage.
+struct Gradient {
+  int width = 0;
+  int height = 0;
+  std::vector<float> north, east, south, west;  ///< width × height, row-major
+  std::vector<std::uint8_t> chart;              ///< 1 chart texel, 0 gutter or empty
+};
+
+struct RelaxOptions {
+  int max_steps = 100000;      ///< step budget (all levels together)
+  double epsilon = 1e-3;       ///< stop when the largest neighbour density difference is below
+  double tolerance = 1e-4;     ///< ... and the largest node move of a step is below (texels)
+  double transfer = 0.1;       ///< energy transfer coefficient k, in (0, 1/8]
+  bool dynamic = false;        ///< per-edge coefficient at the local stability bound instead of k
+  double gain = 8.0;           ///< stiffness contrast: a cell of energy 1 rests gain+1 times wider
+  double empty_mass = 0.25;    ///< rest size of empty atlas cells relative to a flat chart cell
+  int padding = 2;             ///< texels of gutter kept rigid around charts
+  double rigidity = 8.0;       ///< stiffness of gutter springs relative to a flat chart cell
+  double min_scale = 1.0 / 64; ///< smallest allowed cell area, texels
+  double max_scale = 64.0;     ///< largest allowed cell area, texels
+  bool directional = false;    ///< four energies per cell, each moving along its own axis
+  Boundary boundary = Boundary::Special;
+  Schedule schedule = Schedule::Multires;
+  /// Called every `frame_every` steps (0 = never) with a picture of the
+  /// lattice, cells shaded by energy density.
+  int frame_every = 0;
+  std::function<void(int step, const Image& picture)> on_frame;
+  /// Called after every step with (steps done, step budget) for progress.
+  std::function<void(int step, int budget)> on_step;
+};
+
+struct RelaxResult {
+  int width = 0;   ///< cells across (= gradient width)
+  int height = 0;  ///< cells down
+  std::vector<double> u, v;  ///< (width+1)·(height+1) node positions in [0, 1], row-major
+  std::vector<std::uint8_t> rigid_h, rigid_v;  ///< gutter cells whose width / height is kept
+  int steps = 0;             ///< steps done, all levels
+  std::vector<int> level_steps;  ///< steps per level, coarsest first
+  double residual = 0.0;     ///< final largest neighbour density difference
+  double move = 0.0;         ///< largest node move of the last step, texels
+  bool converged = false;
+  double energy_initial = 0.0;
+  double energy_final = 0.0;
+  double energy_drift = 0.0;   ///< |final − initial| / initial (0 when there is no energy)
+  double min_scale = 0.0;      ///< smallest cell area, texels
+  double max_scale = 0.0;      ///< largest cell area, texels
+  std::vector<double> cell_energy;  ///< final energy per cell (sum of channels)
+};
+
+/// Reads a gradient from an image with channels R, G, B, A and mask.
+/// Throws lm::Error("<path>: ...") when a channel is missing, the image is
+/// empty, or an energy is negative, above 1 or not finite.
+Gradient gradient_from_image(const Image& image, const std::string& path);
+
+/// Relaxes the lattice of `gradient`. Throws lm::Error on bad options.
+RelaxResult relax(const Gradient& gradient, const RelaxOptions& options);
+
+/// Checks a warp with exact predicates (CGAL, on the float values a warp
+/// EXR stores): every cell strictly convex and positively oriented, nodes
+/// in [0, 1]², corners fixed, border nodes on the border (Special, Ring),
+/// gutter widths kept. Throws lm::Error("<path>: ...") naming the first
+/// violation.
+void validate(const RelaxResult& result, Boundary boundary, const std::string& path);
+
+/// The warp EXR image: (W+1)×(H+1) texels, channels u and v.
+Image warp_image(const RelaxResult& result);
+
+}  // namespace lm::relax

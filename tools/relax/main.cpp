@@ -1,0 +1,111 @@
+// relax: the cellular automaton of METHOD.md §3. Reads a gradient EXR
+// (R, G, B, A directional energy + mask), lets energy flow and the lattice
+// deform until it settles, checks the result with exact predicates and
+// writes the warp EXR ((W+1)×(H+1) nodes, channels u, v).
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/run_tool.h"
+#include "core/error.h"
+#include "exr/exr_io.h"
+#include "exr/png_io.h"
+#include "relax/relax.h"
+
+namespace {
+
+struct Args {
+  std::string input, output, frames;
+  lm::relax::RelaxOptions relax;
+};
+
+void add_options(CLI::App& app, Args& a) {
+  lm::relax::RelaxOptions& o = a.relax;
+  app.add_option("gradient", a.input, "Gradient EXR (R, G, B, A energy in [0, 1], mask)")->required();
+  app.add_option("-o,--output", a.output, "Warp EXR ((W+1)x(H+1) nodes, channels u, v)")->required();
+  app.add_option("--steps", o.max_steps, "Step budget, all levels together")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--epsilon", o.epsilon, "Stop when the largest neighbour energy-density difference is below (energy per texel)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--tolerance", o.tolerance, "... and the largest node move of a step is below (texels)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--transfer", o.transfer, "Energy transfer coefficient k per step, in (0, 1/8]")
+      ->check(CLI::Range(1e-9, 0.125))->capture_default_str();
+  app.add_flag("--dynamic", o.dynamic, "Per-edge transfer coefficient at the local stability bound (fewer steps)");
+  app.add_option("--gain", o.gain, "Stiffness contrast: a cell of energy 1 rests gain+1 times wider than a flat one")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--empty-mass", o.empty_mass, "Rest size of empty atlas space relative to a flat chart texel")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--padding", o.padding, "Gutter texels kept rigid around charts")->check(CLI::Range(0, 16))->capture_default_str();
+  app.add_option("--rigidity", o.rigidity, "Gutter stiffness relative to a flat chart texel")->check(CLI::Range(1.0, 1e6))->capture_default_str();
+  app.add_option("--min-scale", o.min_scale, "Smallest cell area, texels")->check(CLI::Range(1e-9, 1.0))->capture_default_str();
+  app.add_option("--max-scale", o.max_scale, "Largest cell area, texels")->check(CLI::Range(1.0, 1e9))->capture_default_str();
+  app.add_flag("--directional", o.directional, "Four energies per cell (R, G, B, A), each moving along its own axis");
+  const std::map<std::string, lm::relax::Boundary> boundaries{
+      {"same", lm::relax::Boundary::Same}, {"special", lm::relax::Boundary::Special}, {"ring", lm::relax::Boundary::Ring}};
+  app.add_option("--boundary", o.boundary, "Border treatment: same | special | ring")
+      ->transform(CLI::CheckedTransformer(boundaries, CLI::ignore_case))
+      ->default_str("special");
+  const std::map<std::string, lm::relax::Schedule> schedules{{"plain", lm::relax::Schedule::Plain},
+                                                             {"multires", lm::relax::Schedule::Multires}};
+  app.add_option("--schedule", o.schedule, "plain (reference: every cell, every step) | multires (coarse -> prolong -> refine)")
+      ->transform(CLI::CheckedTransformer(schedules, CLI::ignore_case))
+      ->default_str("multires");
+  app.add_option("--frames", a.frames, "Folder for PNG pictures of the lattice while it settles");
+  app.add_option("--every", o.frame_every, "Write a frame every K steps (with --frames)")->check(CLI::PositiveNumber);
+}
+
+std::string str(double value) {
+  std::ostringstream s;
+  s.precision(17);
+  s << value;
+  return s.str();
+}
+
+void run_relax(Args& a) {
+  const lm::exr::ExrFile in = lm::exr::read_exr(a.input);
+  const lm::relax::Gradient gradient = lm::relax::gradient_from_image(in.image, a.input);
+  if (!a.frames.empty()) {
+    std::filesystem::create_directories(a.frames);
+    if (a.relax.frame_every == 0) a.relax.frame_every = 100;
+    a.relax.on_frame = [&](int step, const lm::Image& picture) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%06d.png", step);
+      lm::exr::write_png((std::filesystem::path(a.frames) / name).string(), picture);
+    };
+  } else {
+    a.relax.frame_every = 0;
+  }
+  lm::cli::Progress progress("relax");
+  a.relax.on_step = [&](int step, int budget) { progress.update(budget > 0 ? double(step) / budget : 1.0); };
+  const lm::relax::RelaxResult r = lm::relax::relax(gradient, a.relax);
+  lm::relax::validate(r, a.relax.boundary, a.input);
+  if (!r.converged)
+    lm::cli::warn("not settled within " + std::to_string(r.steps) + " steps (residual " + str(r.residual) +
+                  ", largest move " + str(r.move) + " texels)");
+  lm::exr::Attributes attributes = lm::cli::provenance("relax", {a.input});
+  std::string levels;
+  for (int s : r.level_steps) levels += (levels.empty() ? "" : ",") + std::to_string(s);
+  attributes["relax:steps"] = std::to_string(r.steps);
+  attributes["relax:level_steps"] = levels;
+  attributes["relax:converged"] = r.converged ? "1" : "0";
+  attributes["relax:residual"] = str(r.residual);
+  attributes["relax:move"] = str(r.move);
+  attributes["relax:energy_drift"] = str(r.energy_drift);
+  attributes["relax:min_scale"] = str(r.min_scale);
+  attributes["relax:max_scale"] = str(r.max_scale);
+  lm::exr::write_exr(a.output, lm::relax::warp_image(r), attributes);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Relax the lightmap lattice on a gradient EXR: texels move toward light/shadow transitions.\n"
+               "Example: relax gradient.exr -o warp.exr --gain 8 --boundary special --frames frames --every 50"};
+  Args args;
+  add_options(app, args);
+  return lm::cli::run_tool(app, argc, argv, [&] { run_relax(args); });
+}
