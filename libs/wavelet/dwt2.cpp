@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "wavelet/line_transform.h"
+#include "wavelet/storage.h"
 
 namespace lm::wavelet {
 namespace {
@@ -92,7 +93,7 @@ Plane<T> dwt2_packed(Plane<T> image, Filter filter, Mode mode) {
   if (packed.width == w && packed.height == h) {
     packed.texels = std::move(image.texels);
   } else {
-    packed.texels.assign(std::size_t(packed.width) * std::size_t(packed.height), T(0));
+    packed.texels = detail::image_buffer<T>(std::size_t(packed.width) * std::size_t(packed.height));
     for (int y = 0; y < h; ++y)
       std::copy_n(image.texels.begin() + std::ptrdiff_t(y) * w, w,
                   packed.texels.begin() + std::ptrdiff_t(y) * packed.width);

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "wavelet/line_transform.h"
+#include "wavelet/storage.h"
 
 namespace lm::wavelet {
 namespace {
@@ -22,7 +23,7 @@ constexpr int kColumnBlock = 16;
 // Per-thread buffers of one line's computation.
 template <class T>
 struct LineWork {
-  std::vector<T> x, z, a, b, d, brightness, edges;
+  std::vector<T> x, z, a, b, d, edges;
   std::vector<float> coverage;
 };
 
@@ -32,6 +33,33 @@ long run_index(long i, long a, long b, long n, Mode mode) {
   if (i < a) i = a == 0 ? -i - 1 : a;
   if (i >= b) i = b == n ? 2 * n - 1 - i : b - 1;
   return std::clamp(i, a, b - 1);
+}
+
+// |d| in place: 0 where it is rounding noise, divided by the local brightness
+// when `relative`. `offset` is the buffer index of d[0]'s position.
+template <class T>
+void gate_and_scale(LineWork<T>& w, const FilterBank& bank, long offset, long count, bool relative, T epsilon) {
+  const long f = long(bank.hi.size());
+  double abs_sum = 0.0, leakage = 0.0;
+  for (double g : bank.hi) {
+    abs_sum += std::abs(g);
+    leakage += g;
+  }
+  // Below this share of sum_j |hi_j x_j| a detail is rounding noise (the
+  // lifting steps of a constant line do not cancel exactly), as is the DC
+  // leakage of the stored taps (PyWavelets' bior4.4 high-pass sums to -1.4e-12).
+  const T noise = T(16 * f) * std::numeric_limits<T>::epsilon() + T(4.0 * std::abs(leakage) / abs_sum);
+  T weights[detail::kMaxTaps];
+  for (long j = 0; j < f; ++j) weights[j] = T(std::abs(bank.hi[std::size_t(j)]));
+  for (long k = 0; k < count; ++k) {
+    const T* tail = w.z.data() + offset + k;
+    T s = 0;
+    for (long j = 0; j < f; ++j) s += weights[j] * std::abs(tail[-j]);
+    const T magnitude = std::abs(w.d[std::size_t(k)]);
+    T energy = magnitude <= noise * s ? T(0) : magnitude;
+    if (relative) energy /= s / T(abs_sum) + epsilon;
+    w.d[std::size_t(k)] = energy;
+  }
 }
 
 // Edge energies of the chart run [a, b) into w.edges[a, b].
@@ -53,24 +81,7 @@ void run_edges(LineWork<T>& w, long a, long b, long n, Filter filter, Mode mode,
   w.d.resize(std::size_t(count));
   detail::undecimated_detail(filter, w.z, first - base, count, w.d.data(), w.a, w.b);
 
-  double abs_sum = 0.0;
-  for (double g : bank.hi) abs_sum += std::abs(g);
-  // Below this share of sum_j |hi_j x_j| a detail is rounding noise (the
-  // lifting steps of a constant line do not cancel exactly), nor is the DC
-  // leakage of the stored taps (PyWavelets' bior4.4 high-pass sums to -1.4e-12).
-  double leakage = 0.0;
-  for (double g : bank.hi) leakage += g;
-  const T noise = T(16 * f) * std::numeric_limits<T>::epsilon() + T(4.0 * std::abs(leakage) / abs_sum);
-  w.brightness.resize(std::size_t(count));
-  for (long k = 0; k < count; ++k) {
-    const T* end = w.z.data() + (first - base + k);
-    T s = 0;
-    for (long j = 0; j < f; ++j) s += T(std::abs(bank.hi[std::size_t(j)])) * std::abs(end[-j]);
-    const T magnitude = std::abs(w.d[std::size_t(k)]);
-    T energy = magnitude <= noise * s ? T(0) : magnitude;
-    if (relative) energy /= s / T(abs_sum) + epsilon;
-    w.d[std::size_t(k)] = energy;
-  }
+  gate_and_scale(w, bank, first - base, count, relative, epsilon);
   const T share = T(1) / T(bank.edge_offsets.size());
   for (long t = a; t <= b; ++t) {
     T e = 0;
@@ -228,7 +239,10 @@ Gradient gradient(const Image& lightmap, const GradientOptions& options) {
   for (const char* name : {"R", "G", "B"})
     if (!lightmap.has_channel(name)) throw Error(std::string("lightmap has no ") + name + " channel");
   Gradient result;
-  result.image = Image(width, height, {"R", "G", "B", "A", "mask"});
+  result.image.width = width;
+  result.image.height = height;
+  for (const char* name : {"R", "G", "B", "A", "mask"})
+    result.image.channels.push_back({name, detail::image_buffer<float>(lightmap.texel_count())});
   Image& out = result.image;
   // The signal lives in the mask channel until the very end: no extra image-sized buffer.
   float* signal = out.channel("mask").texels.data();
