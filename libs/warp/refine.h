@@ -1,0 +1,60 @@
+// Adaptive refinement of a mesh where the warp is curved (issue "remap";
+// METHOD.md §4, "refining the meshes so that transition zones are split into
+// more polygons"). A straight UV edge whose vertices go through the warp
+// stays straight, while the warp bends it: where the linear image of a
+// triangle departs from the warp's image of it by more than a tolerance, its
+// edges are split at their midpoints (OpenMesh edge splits), every new vertex
+// blending positions, normals, both UV sets and the other attributes of the
+// original vertices (scene/openmesh_mesh.h), until the triangles follow the
+// warp.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "scene/scene.h"
+#include "warp/warp_grid.h"
+
+namespace lm::warp {
+
+struct RefineOptions {
+  double tolerance = 0.5;  ///< texels (Chebyshev) the linear image may depart from the warp
+  int max_rounds = 16;     ///< rounds of edge splits; each halves the edges it splits
+  std::size_t max_triangles = std::size_t(1) << 26;  ///< no further round past this many
+};
+
+/// A triangle is also split where the warp departs from it by more than this
+/// fraction of its image's thinnest height: a strongly anisotropic warp makes
+/// thin images, which a sub-texel bend can already turn over.
+inline constexpr double kThicknessFraction = 0.25;
+
+struct RefineResult {
+  scene::Mesh mesh;        ///< the input mesh itself when nothing needed splitting
+  int rounds = 0;          ///< rounds that split something
+  std::size_t splits = 0;  ///< edges split
+};
+
+/// Largest Chebyshev distance, in texels, between the warp's image of the
+/// segment [a, b] of old UVs and the straight segment between the images of
+/// its ends (sampled at least twice per texel the segment spans).
+double edge_departure(const WarpGrid& warp, const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+
+/// The same inside triangle (a, b, c), at interior lattice points.
+double interior_departure(const WarpGrid& warp, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                          const Eigen::Vector2d& c);
+
+/// True when triangle (a, b, c) of old UVs needs splitting: its image turns
+/// over, or departs from the warp by more than `tolerance` texels or than
+/// kThicknessFraction of its thinnest height.
+bool is_bent(const WarpGrid& warp, const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+             double tolerance);
+
+/// Splits the edges of `mesh` (lightmap UVs UV1, old layout) where the warp
+/// departs from its triangles by more than `options.tolerance` or turns one
+/// over, and all three edges of the `forced` triangles (rows of F, e.g. those
+/// a validation named). Vertices that were there keep every attribute bit for
+/// bit; UV1 of new vertices is the old layout's, ready to be mapped.
+RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, const RefineOptions& options,
+                             const std::vector<int>& forced = {});
+
+}  // namespace lm::warp

@@ -1,0 +1,64 @@
+// Applying a relaxed warp to a scene's lightmap UVs (issue "remap", METHOD.md
+// §3 "New UVs"): every vertex's TEXCOORD_1 goes through the warp once (a
+// shared vertex maps once, so charts stay connected), TEXCOORD_0, normals and
+// positions untouched. Where the warp bends the triangles, the mesh is
+// refined first (refine.h); with refinement off, the warp is damped locally
+// instead. The result is always validated (check/layout_check.h): a layout
+// that fails is an error naming the triangles, never a result.
+#pragma once
+
+#include <string>
+
+#include "check/layout_check.h"
+#include "scene/scene.h"
+#include "warp/warp_grid.h"
+
+namespace lm::warp {
+
+struct RemapOptions {
+  bool refine = true;        ///< split edges where the warp bends triangles; false: damp instead
+  double tolerance = 0.5;    ///< texels the linear image of a triangle may depart from the warp
+  int max_refine_rounds = 16;
+  int max_damping_rounds = 48;  ///< validate-and-damp rounds with refinement off
+};
+
+/// Min / median / max over triangles of new UV area / old UV area (texels per
+/// m² of surface after / before), degenerate old triangles left out.
+struct DensityChange {
+  double min = 1, median = 1, max = 1;
+};
+
+struct RemapReport {
+  std::size_t vertices_in = 0, vertices_out = 0;
+  std::size_t triangles_in = 0, triangles_out = 0;
+  std::size_t triangles_added = 0;
+  std::size_t meshes_remapped = 0;  ///< meshes with lightmap UVs
+  int refine_rounds = 0;
+  int damping_rounds = 0;           ///< with refinement off: rounds that damped something
+  std::size_t vertices_damped = 0;  ///< vertices whose warp was damped
+  double min_damping = 1;           ///< smallest fraction of the warp a vertex kept
+  double tolerance = 0;
+  bool refine = true;
+  int width = 0, height = 0;        ///< lightmap texels (warp cells)
+  double padding = 0;               ///< texels between charts, from the atlas settings
+  double max_displacement_texels = 0;
+  DensityChange density;
+  check::CheckReport validation;
+};
+
+struct RemapResult {
+  scene::Scene scene;
+  RemapReport report;
+};
+
+/// Remaps every mesh of `scene` that has lightmap UVs through `warp`, whose
+/// cells are the atlas texels (the caller checks the resolution). Throws
+/// lm::Error("<scene.source_path>: ...") when the remapped layout does not
+/// validate (naming the offending triangles and whether the input layout
+/// already failed).
+RemapResult remap_scene(const scene::Scene& scene, const WarpGrid& warp, const RemapOptions& options);
+
+/// The report as JSON text (a single object, keys as the fields).
+std::string report_json(const RemapReport& report);
+
+}  // namespace lm::warp

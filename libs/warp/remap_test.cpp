@@ -1,0 +1,204 @@
+#include "warp/remap.h"
+
+#include <cstring>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "core/error.h"
+#include "warp/test_meshes.h"
+
+namespace lm::warp {
+namespace {
+
+using testing::grid_mesh;
+using testing::scene_of;
+
+bool same_bytes(const scene::MatrixX2d& a, const scene::MatrixX2d& b) {
+  return a.rows() == b.rows() && std::memcmp(a.data(), b.data(), sizeof(double) * std::size_t(a.size())) == 0;
+}
+
+// Two charts and a second mesh, 4+ texels apart in a 64² atlas with padding 2.
+scene::Scene two_mesh_scene() {
+  check::GridLayout a = check::merged(check::grid_layout(6, 6, 0.05, 0.05, 0.45, 0.45),
+                                      check::grid_layout(3, 8, 0.55, 0.05, 0.95, 0.45));
+  // Awkward values: UVs that are not multiples of anything.
+  a.UV(8, 0) = 0.1234567890123;
+  const check::GridLayout b = check::grid_layout(10, 5, 0.05, 0.55, 0.95, 0.95);
+  return scene_of({grid_mesh(a, "a"), grid_mesh(b, "b")}, 64, 2);
+}
+
+TEST(RemapScene, IdentityWarpChangesNothing) {
+  const scene::Scene in = two_mesh_scene();
+  for (bool refine : {true, false}) {
+    RemapOptions options;
+    options.refine = refine;
+    const RemapResult r = remap_scene(in, warp_from_image(warp_image(identity_warp(64, 64)), "id.exr"), options);
+    ASSERT_EQ(r.scene.meshes.size(), in.meshes.size());
+    for (std::size_t i = 0; i < in.meshes.size(); ++i) {
+      EXPECT_TRUE(same_bytes(r.scene.meshes[i].UV1, in.meshes[i].UV1));
+      EXPECT_EQ(r.scene.meshes[i].F, in.meshes[i].F);
+      EXPECT_EQ(r.scene.meshes[i].V, in.meshes[i].V);
+    }
+    EXPECT_EQ(r.report.triangles_added, 0u);
+    EXPECT_EQ(r.report.density.min, 1.0);
+    EXPECT_EQ(r.report.density.max, 1.0);
+    EXPECT_TRUE(r.report.validation.is_valid());
+    EXPECT_EQ(r.report.validation.chart_count, 3u);
+  }
+}
+
+TEST(RemapScene, AffineWarpGivesTheAnalyticUvsAndDensity) {
+  const scene::Scene in = two_mesh_scene();
+  Eigen::Matrix2d A;
+  A << 0.9, 0.05, -0.05, 0.9;
+  const Eigen::Vector2d b(0.03, 0.07);
+  const WarpGrid warp = warp_from_function(64, 64, [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(A * p + b); });
+  const RemapResult r = remap_scene(in, warp, {});
+  EXPECT_EQ(r.report.triangles_added, 0u);  // an affine warp bends nothing
+  for (std::size_t i = 0; i < in.meshes.size(); ++i) {
+    const auto& before = in.meshes[i];
+    const auto& after = r.scene.meshes[i];
+    ASSERT_EQ(after.UV1.rows(), before.UV1.rows());
+    for (Eigen::Index v = 0; v < before.UV1.rows(); ++v) {
+      const Eigen::Vector2d expected = A * before.UV1.row(v).transpose() + b;
+      EXPECT_LT((after.UV1.row(v).transpose() - expected).norm(), 1e-15);
+    }
+    EXPECT_EQ(after.UV0, before.UV0);
+    EXPECT_EQ(after.N, before.N);
+  }
+  // Texel density scales by det A everywhere.
+  EXPECT_NEAR(r.report.density.min, A.determinant(), 1e-9);
+  EXPECT_NEAR(r.report.density.median, A.determinant(), 1e-9);
+  EXPECT_NEAR(r.report.density.max, A.determinant(), 1e-9);
+}
+
+TEST(RemapScene, SeparableWarpGivesTheInterpolatedUvs) {
+  // u' = u + 0.1·sin(2πu)/(2π)·… a monotone stretch; v' = v²-ish, both per axis.
+  auto gu = [](double u) { return u + 0.05 * std::sin(2 * M_PI * u); };
+  auto gv = [](double v) { return 0.5 * v + 0.5 * v * v; };
+  const int R = 64;
+  const WarpGrid warp = warp_from_function(R, R, [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(gu(p.x()), gv(p.y())); });
+  RemapOptions options;
+  options.refine = false;  // keep the vertices as they are, to compare each
+  const scene::Scene in = scene_of({grid_mesh(check::grid_layout(7, 7, 0.1, 0.1, 0.9, 0.9))}, R, 0);
+  const RemapResult r = remap_scene(in, warp, options);
+  EXPECT_EQ(r.report.damping_rounds, 0);
+  for (Eigen::Index v = 0; v < in.meshes[0].UV1.rows(); ++v) {
+    const double u = in.meshes[0].UV1(v, 0), w = in.meshes[0].UV1(v, 1);
+    const int i = std::min(R - 1, int(u * R)), j = std::min(R - 1, int(w * R));
+    const double s = u * R - i, t = w * R - j;
+    EXPECT_NEAR(r.scene.meshes[0].UV1(v, 0), (1 - s) * gu(double(i) / R) + s * gu(double(i + 1) / R), 1e-15);
+    EXPECT_NEAR(r.scene.meshes[0].UV1(v, 1), (1 - t) * gv(double(j) / R) + t * gv(double(j + 1) / R), 1e-15);
+  }
+}
+
+// A coarse chart right over a strong twist: straight edges cannot follow it.
+scene::Scene twisted_chart_scene() {
+  return scene_of({grid_mesh(check::grid_layout(6, 6, 0.2, 0.2, 0.8, 0.8))}, 128, 2);
+}
+
+TEST(RemapScene, CurvedWarpOverlapsUnrefinedAndValidatesRefined) {
+  const scene::Scene in = twisted_chart_scene();
+  const WarpGrid warp = testing::twist_warp(128, 2 * M_PI, 0.28);
+  validate_warp(warp, "twist");
+  // Unrefined: map the vertices and nothing else.
+  scene::Mesh plain = in.meshes[0];
+  for (Eigen::Index v = 0; v < plain.UV1.rows(); ++v) plain.UV1.row(v) = warp.map(plain.UV1.row(v).transpose()).transpose();
+  const check::CheckReport unrefined = check::check_layout({check::UvMesh{&plain.UV1, &plain.F, nullptr}}, {});
+  EXPECT_FALSE(unrefined.overlapping.empty());
+  EXPECT_FALSE(unrefined.flipped.empty());
+
+  const RemapResult r = remap_scene(in, warp, {});
+  EXPECT_TRUE(r.report.validation.is_valid()) << r.report.validation.describe();
+  EXPECT_GT(r.report.triangles_added, 0u);
+  EXPECT_EQ(r.report.triangles_out, r.scene.meshes[0].F.rows());
+  // The warp fixes the chart's border (the twist ends inside it), so a valid
+  // layout (no flip, no overlap) covers exactly the same total area as before.
+  const scene::Mesh& out = r.scene.meshes[0];
+  double total = 0;
+  for (Eigen::Index f = 0; f < out.F.rows(); ++f) {
+    const Eigen::Vector2d a = out.UV1.row(out.F(f, 0)), b = out.UV1.row(out.F(f, 1)), c = out.UV1.row(out.F(f, 2));
+    total += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+  }
+  EXPECT_NEAR(total, 0.6 * 0.6, 1e-12);
+  EXPECT_LT(r.report.density.min, 1.0);
+  EXPECT_GT(r.report.density.max, 1.0);
+}
+
+TEST(RemapScene, NoRefineDampsTheWarpUntilTheLayoutValidates) {
+  const scene::Scene in = twisted_chart_scene();
+  RemapOptions options;
+  options.refine = false;
+  const RemapResult r = remap_scene(in, testing::twist_warp(128, 2 * M_PI, 0.28), options);
+  EXPECT_TRUE(r.report.validation.is_valid());
+  EXPECT_EQ(r.report.triangles_added, 0u);
+  EXPECT_GT(r.report.vertices_damped, 0u);
+  EXPECT_LT(r.report.min_damping, 1.0);
+  EXPECT_GT(r.report.damping_rounds, 0);
+  // Damping is local: vertices outside the twist keep the full (here identity) warp.
+  EXPECT_EQ(r.scene.meshes[0].UV1.row(0), in.meshes[0].UV1.row(0));
+}
+
+TEST(RemapScene, InvalidInputLayoutIsAnErrorNamingTheTriangles) {
+  scene::Scene in = twisted_chart_scene();
+  std::swap(in.meshes[0].F(5, 1), in.meshes[0].F(5, 2));  // a planted flip
+  try {
+    remap_scene(in, identity_warp(128, 128), {});
+    FAIL() << "no error";
+  } catch (const lm::Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("test.gltf: remapped lightmap layout fails validation: ", 0), 0u) << m;
+    EXPECT_NE(m.find("mesh 0 triangle 5"), std::string::npos) << m;
+    EXPECT_NE(m.find("the input layout already fails"), std::string::npos) << m;
+  }
+}
+
+TEST(RemapScene, WarpThatSqueezesAGutterFailsThePaddingCheck) {
+  // Two charts 4 texels apart; the warp compresses the gap between them to about 1 texel.
+  const scene::Scene in = scene_of({grid_mesh(check::merged(check::grid_layout(2, 2, 0.1, 0.1, 0.5, 0.9),
+                                                            check::grid_layout(2, 2, 0.5625, 0.1, 0.9, 0.9)))},
+                                   64, 2);
+  // Piecewise linear in u: the gap [0.5, 0.5625] (4 texels) becomes 1 texel
+  // wide, the part right of it stretches to fill [0.515625, 1].
+  const WarpGrid squeeze = warp_from_function(64, 64, [](const Eigen::Vector2d& p) {
+    const double u = p.x(), a = 0.5, b = 0.5625, b2 = 0.515625;
+    const double w = u <= a ? u : u <= b ? a + (u - a) * 0.25 : b2 + (u - b) * (1 - b2) / (1 - b);
+    return Eigen::Vector2d(w, p.y());
+  });
+  try {
+    remap_scene(in, squeeze, {});
+    FAIL() << "no error";
+  } catch (const lm::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("closer than the padding"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("input layout"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RemapScene, SameBytesAtOneAndTwoThreads) {
+  const scene::Scene in = twisted_chart_scene();
+  const WarpGrid warp = testing::twist_warp(128, 3.0, 0.28);
+  auto run = [&](int threads, bool refine) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    RemapOptions options;
+    options.refine = refine;
+    return remap_scene(in, warp, options).scene.meshes[0];
+  };
+  for (bool refine : {true, false}) {
+    const scene::Mesh one = run(1, refine), two = run(2, refine);
+    EXPECT_EQ(one.F, two.F);
+    EXPECT_TRUE(same_bytes(one.UV1, two.UV1));
+  }
+}
+
+TEST(ReportJson, HoldsTheCountsAndTheValidation) {
+  const RemapResult r = remap_scene(twisted_chart_scene(), testing::twist_warp(128, 3.0, 0.28), {});
+  EXPECT_GT(r.report.triangles_added, 0u);
+  const std::string json = report_json(r.report);
+  EXPECT_NE(json.find("\"added\": " + std::to_string(r.report.triangles_added)), std::string::npos) << json;
+  EXPECT_NE(json.find("\"valid\": true"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"texel_density_change\""), std::string::npos) << json;
+}
+
+}  // namespace
+}  // namespace lm::warp

@@ -1,0 +1,135 @@
+#include "warp/warp_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include "core/error.h"
+#include "exr/exr_io.h"
+
+namespace lm::warp {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+std::string node_name(int i, int j) { return "(" + std::to_string(i) + ", " + std::to_string(j) + ")"; }
+
+// Strictly convex and counter-clockwise in the (u, v) plane, as the rest
+// cell is: the bilinear map's Jacobian is then positive over the whole cell.
+bool is_convex_positive(const WarpGrid& g, int i, int j) {
+  const Eigen::Vector2d c[4] = {g.node(i, j), g.node(i + 1, j), g.node(i + 1, j + 1), g.node(i, j + 1)};
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d& p = c[(k + 3) % 4];
+    const Eigen::Vector2d& q = c[k];
+    const Eigen::Vector2d& r = c[(k + 1) % 4];
+    if (CGAL::orientation(Kernel::Point_2(p.x(), p.y()), Kernel::Point_2(q.x(), q.y()),
+                          Kernel::Point_2(r.x(), r.y())) != CGAL::LEFT_TURN) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+Eigen::Vector2d WarpGrid::map(const Eigen::Vector2d& uv) const {
+  const double x = uv.x() * width, y = uv.y() * height;
+  const int i = std::clamp(int(std::floor(x)), 0, width - 1);
+  const int j = std::clamp(int(std::floor(y)), 0, height - 1);
+  const double s = x - i, t = y - j;
+  const std::size_t n00 = node_index(i, j), n10 = n00 + 1;
+  const std::size_t n01 = n00 + std::size_t(width + 1), n11 = n01 + 1;
+  const double w00 = (1 - s) * (1 - t), w10 = s * (1 - t), w01 = (1 - s) * t, w11 = s * t;
+  const double ddu = w00 * du[n00] + w10 * du[n10] + w01 * du[n01] + w11 * du[n11];
+  const double ddv = w00 * dv[n00] + w10 * dv[n10] + w01 * dv[n01] + w11 * dv[n11];
+  // A zero displacement returns the UV itself (even -0.0 stays -0.0).
+  return {ddu == 0.0 ? uv.x() : uv.x() + ddu, ddv == 0.0 ? uv.y() : uv.y() + ddv};
+}
+
+WarpGrid identity_warp(int width, int height) {
+  WarpGrid g;
+  g.width = width;
+  g.height = height;
+  g.du.assign(std::size_t(width + 1) * std::size_t(height + 1), 0.0);
+  g.dv = g.du;
+  return g;
+}
+
+void validate_warp(const WarpGrid& g, const std::string& path) {
+  if (g.width < 1 || g.height < 1) throw Error(path, "a warp needs at least 2 × 2 nodes");
+  for (int j = 0; j <= g.height; ++j) {
+    for (int i = 0; i <= g.width; ++i) {
+      const Eigen::Vector2d p = g.node(i, j);
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
+        throw Error(path, "warp node " + node_name(i, j) + " is NaN or infinite");
+      }
+      if (p.x() < 0 || p.x() > 1 || p.y() < 0 || p.y() > 1) {
+        throw Error(path, "warp node " + node_name(i, j) + " lies outside [0, 1]");
+      }
+    }
+  }
+  for (int j = 0; j < g.height; ++j) {
+    for (int i = 0; i < g.width; ++i) {
+      if (!is_convex_positive(g, i, j)) {
+        throw Error(path, "warp cell " + node_name(i, j) + " is inverted or folded (not strictly convex)");
+      }
+    }
+  }
+}
+
+WarpGrid warp_from_image(const Image& image, const std::string& path) {
+  exr::require_channels(path, image, {"u", "v"});
+  if (image.width < 2 || image.height < 2) throw Error(path, "a warp needs at least 2 × 2 nodes");
+  WarpGrid g = identity_warp(image.width - 1, image.height - 1);
+  const Channel& u = image.channel("u");
+  const Channel& v = image.channel("v");
+  for (int j = 0; j <= g.height; ++j) {
+    for (int i = 0; i <= g.width; ++i) {
+      const std::size_t n = g.node_index(i, j);
+      const Eigen::Vector2d r = g.rest(i, j);
+      const float fu = u.texels[image.offset(i, j)], fv = v.texels[image.offset(i, j)];
+      // float32 rounds the rest position: equal floats mean "at rest", exactly.
+      g.du[n] = fu == float(r.x()) ? 0.0 : double(fu) - r.x();
+      g.dv[n] = fv == float(r.y()) ? 0.0 : double(fv) - r.y();
+    }
+  }
+  validate_warp(g, path);
+  return g;
+}
+
+WarpGrid read_warp(const std::string& path, int width, int height) {
+  const exr::ExrFile file = exr::read_exr(path);
+  exr::require_channels(path, file.image, {"u", "v"});
+  const int w = file.image.width - 1, h = file.image.height - 1;
+  if ((width > 0 && w != width) || (height > 0 && h != height)) {
+    throw Error(path, "warp of " + std::to_string(file.image.width) + " × " + std::to_string(file.image.height) +
+                          " nodes is for a " + std::to_string(w) + " × " + std::to_string(h) +
+                          " lightmap, but the atlas is " + std::to_string(width) + " × " + std::to_string(height) +
+                          " texels (expected " + std::to_string(width + 1) + " × " + std::to_string(height + 1) +
+                          " nodes)");
+  }
+  return warp_from_image(file.image, path);
+}
+
+Image warp_image(const WarpGrid& g) {
+  Image image(g.width + 1, g.height + 1, {"u", "v"});
+  for (int j = 0; j <= g.height; ++j) {
+    for (int i = 0; i <= g.width; ++i) {
+      const Eigen::Vector2d p = g.node(i, j);
+      image.at(0, i, j) = float(p.x());
+      image.at(1, i, j) = float(p.y());
+    }
+  }
+  return image;
+}
+
+double max_displacement_texels(const WarpGrid& g) {
+  double m = 0;
+  for (std::size_t n = 0; n < g.du.size(); ++n) {
+    m = std::max({m, std::abs(g.du[n]) * g.width, std::abs(g.dv[n]) * g.height});
+  }
+  return m;
+}
+
+}  // namespace lm::warp
