@@ -461,6 +461,21 @@ TEST_F(GltfIo, BadInputsThrowNamingTheFile) {
   write_text(dir / "index.gltf", bad_index.text());
   expect_error_naming(file("index.gltf"), "out of range");
 
+  Builder wrong_type = rich_scene();
+  wrong_type.j["extensions"]["KHR_lights_punctual"]["lights"][0]["intensity"] = "bright";
+  write_text(dir / "type.gltf", wrong_type.text());
+  expect_error_naming(file("type.gltf"), "malformed");
+
+  Builder bad_view = rich_scene();
+  bad_view.j["accessors"][0]["bufferView"] = 99;
+  write_text(dir / "view.gltf", bad_view.text());
+  expect_error_naming(file("view.gltf"), "");
+
+  Builder draco = rich_scene();
+  draco.j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+  write_text(dir / "draco.gltf", draco.text());
+  expect_error_naming(file("draco.gltf"), "KHR_draco_mesh_compression");
+
   Builder empty;
   empty.j["nodes"] = Json::array({Json{{"name", "nothing"}}});
   empty.j["scenes"] = Json::array({Json{{"nodes", {0}}}});

@@ -33,6 +33,8 @@ std::string first_line(const std::string& text) {
   return line.empty() ? "cannot parse" : line;
 }
 
+constexpr size_t kMaxElements = size_t(1) << 28;
+
 struct Reader {
   const std::string& path;
   const tinygltf::Model& model;
@@ -49,12 +51,19 @@ struct Reader {
     const int components = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
     const int size = gltf::component_size(a.componentType);
     if (components <= 0 || size == 0) fail(what + ": accessor " + std::to_string(index) + " has an unsupported type");
+    // An accessor without data is zeros (glTF §3.6.2.3), but no larger than the buffers could fill.
+    if (a.bufferView < 0 && a.count > kMaxElements) fail(what + ": accessor " + std::to_string(index) + " is too large");
+    const unsigned char* data = nullptr;
+    int stride = 0;
+    if (a.bufferView >= 0) {
+      if (a.bufferView >= static_cast<int>(model.bufferViews.size()))
+        fail(what + ": bufferView " + std::to_string(a.bufferView) + " does not exist");
+      stride = a.ByteStride(model.bufferViews[static_cast<size_t>(a.bufferView)]);
+      data = view_data(a.bufferView, a.byteOffset, stride, a.count, static_cast<size_t>(components * size), what);
+    }
     const auto count = static_cast<Eigen::Index>(a.count);
     Eigen::MatrixXd out = Eigen::MatrixXd::Zero(count, components);
-    if (a.bufferView >= 0) {
-      const unsigned char* data = view_data(a.bufferView, a.byteOffset, a.ByteStride(model.bufferViews[static_cast<size_t>(a.bufferView)]),
-                                            a.count, static_cast<size_t>(components * size), what);
-      const int stride = a.ByteStride(model.bufferViews[static_cast<size_t>(a.bufferView)]);
+    if (data) {
       for (Eigen::Index i = 0; i < count; ++i)
         for (int c = 0; c < components; ++c)
           out(i, c) = gltf::decode(data + i * stride + c * size, a.componentType, a.normalized);
@@ -71,6 +80,7 @@ struct Reader {
     if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size()))
       fail(what + ": bufferView " + std::to_string(view_index) + " names no buffer");
     const auto& buffer = model.buffers[static_cast<size_t>(view.buffer)].data;
+    if (count > view.byteLength) fail(what + ": data runs past the end of its buffer (truncated file?)");
     const size_t end = count == 0 ? offset : offset + static_cast<size_t>(stride) * (count - 1) + element;
     if (end > view.byteLength || view.byteOffset + view.byteLength > buffer.size())
       fail(what + ": data runs past the end of its buffer (truncated file?)");
@@ -347,10 +357,15 @@ Scene read_gltf(const std::string& path, const std::string& bytes) {
   if (doc->base_dir.empty()) doc->base_dir = ".";
   try {
     doc->json = Json::parse(binary ? glb_json_chunk(path, bytes) : bytes);
+    if (!doc->json.is_object()) throw Error(path, "malformed glTF: the top level is not a JSON object");
+    // Compressed geometry would read as zeros (tinygltf leaves such accessors without data).
+    for (const Json& required : doc->json.value("extensionsRequired", Json::array()))
+      if (required == "KHR_draco_mesh_compression" || required == "EXT_meshopt_compression" ||
+          required == "KHR_meshopt_compression")
+        throw Error(path, "unsupported required extension " + required.get<std::string>() + " (decompress the file first)");
   } catch (const nlohmann::json::exception& e) {
     throw Error(path, std::string("malformed glTF JSON: ") + e.what());
   }
-  if (!doc->json.is_object()) throw Error(path, "malformed glTF: the top level is not a JSON object");
 
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
@@ -365,9 +380,14 @@ Scene read_gltf(const std::string& path, const std::string& bytes) {
   Scene scene;
   scene.source_path = path;
   Reader reader{path, model, scene, *doc};
-  reader.read_materials();
-  for (const int root : reader.root_nodes()) reader.visit(root, Eigen::Affine3d::Identity(), 0);
-  reader.read_atlas();
+  try {
+    reader.read_materials();
+    for (const int root : reader.root_nodes()) reader.visit(root, Eigen::Affine3d::Identity(), 0);
+    reader.read_atlas();
+  } catch (const nlohmann::json::exception& e) {
+    // A property of the wrong JSON type (say, a light's intensity given as a string).
+    throw Error(path, std::string("malformed glTF: ") + e.what());
+  }
 
   Eigen::Index triangles = 0;
   for (const Mesh& mesh : scene.meshes) triangles += mesh.triangle_count();

@@ -520,9 +520,7 @@ std::string glb_container(const std::string& json, const std::string& bin) {
   return out;
 }
 
-}  // namespace
-
-std::string gltf_bytes(const Scene& scene, bool binary, const std::string& out_dir) {
+std::string document_bytes(const Scene& scene, bool binary, const std::string& out_dir) {
   Writer w{scene, {}, {}, {}, {}, {}, {}};
   std::vector<Material> read_materials;
   size_t read_lights = 0;
@@ -549,6 +547,16 @@ std::string gltf_bytes(const Scene& scene, bool binary, const std::string& out_d
   w.write_buffer(binary);
   const std::string json = w.j.dump(binary ? -1 : 2);
   return binary ? glb_container(json, w.bin) : json + "\n";
+}
+
+}  // namespace
+
+std::string gltf_bytes(const Scene& scene, bool binary, const std::string& out_dir) {
+  try {
+    return document_bytes(scene, binary, out_dir);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(scene.source_path, std::string("cannot write back the glTF as read: ") + e.what());
+  }
 }
 
 }  // namespace lm::scene
