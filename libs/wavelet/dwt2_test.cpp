@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "exr/exr_io.h"
 #include "wavelet/pywt_reference.h"
 #include "wavelet/test_images.h"
 
@@ -61,9 +62,17 @@ std::vector<test::PywtInput<T>> random_inputs(std::uint64_t seed) {
   return inputs;
 }
 
+// A real baked lightmap (tests/cli/wavelet/data/README.md).
+const char* kRealLightmap = LM_SOURCE_DIR "/tests/cli/wavelet/data/demo_96.exr";
+
 template <class T>
 std::vector<test::PywtInput<T>> lightmap_inputs() {
   std::vector<test::PywtInput<T>> inputs;
+  const Image real = exr::read_exr(kRealLightmap).image;
+  for (const char* c : {"R", "G"}) {
+    const std::vector<float>& v = real.channel(c).texels;
+    inputs.push_back({std::vector<T>(v.begin(), v.end()), real.width, real.height});
+  }
   for (auto [w, h] : {std::pair{64, 48}, {45, 31}}) {
     const Image lightmap = test::synthetic_lightmap(w, h, 3.0f);
     for (const char* c : {"R", "B"}) {
@@ -77,14 +86,14 @@ std::vector<test::PywtInput<T>> lightmap_inputs() {
 // Tolerances relative to the largest |value|: 1e-10 in double (the rounding of
 // the taps and of 4-6 lifting steps is ~1e-15; bior4.4's taps agree with the
 // lifting factorisation to 4e-13), 1e-5 in float (pywt also computes in float32).
-TEST(Dwt2, BandsEqualPywtInDoubleForRandomImagesAndAnHdrLightmap) {
+TEST(Dwt2, BandsEqualPywtInDoubleForRandomImagesAndLightmaps) {
   if (const std::string why = test::pywt_unavailable(); !why.empty()) GTEST_SKIP() << why;
   std::vector<test::PywtInput<double>> inputs = random_inputs<double>(1), maps = lightmap_inputs<double>();
   inputs.insert(inputs.end(), maps.begin(), maps.end());
   expect_bands_match_pywt(inputs, 1e-10);
 }
 
-TEST(Dwt2, BandsEqualPywtInFloatForRandomImagesAndAnHdrLightmap) {
+TEST(Dwt2, BandsEqualPywtInFloatForRandomImagesAndLightmaps) {
   if (const std::string why = test::pywt_unavailable(); !why.empty()) GTEST_SKIP() << why;
   std::vector<test::PywtInput<float>> inputs = random_inputs<float>(11), maps = lightmap_inputs<float>();
   inputs.insert(inputs.end(), maps.begin(), maps.end());

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "exr/exr_io.h"
 #include "wavelet/test_images.h"
 
 namespace lm::wavelet {
@@ -158,6 +159,31 @@ TEST(Gradient, GutterTexelsAreZeroAndTheMaskIsTheCoverage) {
       largest = std::max(largest, v);
     }
   EXPECT_EQ(largest, 1.0f);
+}
+
+TEST(Gradient, RealLightmapGuttersAreZeroAndTransposeSwapsDirections) {
+  const Image real = exr::read_exr(LM_SOURCE_DIR "/tests/cli/wavelet/data/demo_96.exr").image;
+  GradientOptions o;
+  o.relative = true;
+  const Gradient g = gradient(real, o), t = gradient(transposed(real), o);
+  const std::vector<float>& a = real.channel("A").texels;
+  std::size_t gutters = 0, lit = 0;
+  for (int y = 0; y < real.height; ++y)
+    for (int x = 0; x < real.width; ++x) {
+      const std::size_t i = real.offset(x, y);
+      gutters += a[i] == 0.0f;
+      for (int c = 0; c < 4; ++c) {
+        if (a[i] == 0.0f) {
+          ASSERT_EQ(g.image.channels[std::size_t(c)].texels[i], 0.0f);
+        }
+        lit += g.image.channels[std::size_t(c)].texels[i] > 0.0f;
+      }
+      ASSERT_EQ(dir(g, kNorth, x, y), dir(t, kWest, y, x));
+      ASSERT_EQ(dir(g, kEast, x, y), dir(t, kSouth, y, x));
+    }
+  EXPECT_GT(gutters, 0u);
+  EXPECT_GT(lit, 100u);
+  EXPECT_EQ(g.image.channel("mask").texels, a);
 }
 
 TEST(Gradient, RelativeIsUnchangedWhenTheLightmapIsScaledBy1000) {

@@ -62,18 +62,16 @@ TEST(WaveletCli, HaarStepEdgeGradientWithHeaderAndMask) {
   EXPECT_NE(file.attributes.at("wavelet:filter").find("haar"), std::string::npos);
 }
 
-TEST(WaveletCli, BandsEqualPywtForEveryFilterAndMode) {
-  if (const std::string why = wavelet::test::pywt_unavailable(); !why.empty()) GTEST_SKIP() << why;
-  const fs::path dir = test::scratch_dir();
-  const Image lightmap = wavelet::test::synthetic_lightmap(41, 27, 2.0f);
-  const std::string in = write_lightmap(dir, "lightmap", lightmap);
+// Runs --bands for every filter and mode on `in` and compares channel G with pywt.dwt2.
+void expect_cli_bands_match_pywt(const fs::path& dir, const std::string& in, const Image& lightmap) {
   std::vector<std::pair<std::string, std::string>> cases;
   for (wavelet::Filter f : wavelet::all_filters())
     for (wavelet::Mode m : {wavelet::Mode::Periodization, wavelet::Mode::Symmetric})
       cases.emplace_back(wavelet::pywt_name(f), wavelet::mode_name(m));
-  const auto reference = wavelet::test::pywt_dwt2<float>({{lightmap.channel("G").texels, 41, 27}}, cases);
+  const std::vector<float>& g = lightmap.channel("G").texels;
+  const auto reference = wavelet::test::pywt_dwt2<float>({{g, lightmap.width, lightmap.height}}, cases);
   double scale = 0.0;
-  for (float v : lightmap.channel("G").texels) scale = std::max(scale, double(std::abs(v)));
+  for (float v : g) scale = std::max(scale, double(std::abs(v)));
   std::size_t k = 0;
   for (wavelet::Filter f : wavelet::all_filters())
     for (wavelet::Mode m : {wavelet::Mode::Periodization, wavelet::Mode::Symmetric}) {
@@ -92,6 +90,19 @@ TEST(WaveletCli, BandsEqualPywtForEveryFilterAndMode) {
           ASSERT_NEAR(bands.channel(ours[b]).texels[i], ref[std::size_t(b) * n + i], 1e-5 * scale)
               << wavelet::filter_name(f) << " " << wavelet::mode_name(m) << " " << ours[b];
     }
+}
+
+TEST(WaveletCli, BandsEqualPywtForEveryFilterAndModeOnASyntheticLightmap) {
+  if (const std::string why = wavelet::test::pywt_unavailable(); !why.empty()) GTEST_SKIP() << why;
+  const fs::path dir = test::scratch_dir();
+  const Image lightmap = wavelet::test::synthetic_lightmap(41, 27, 2.0f);
+  expect_cli_bands_match_pywt(dir, write_lightmap(dir, "lightmap", lightmap), lightmap);
+}
+
+TEST(WaveletCli, BandsEqualPywtForEveryFilterAndModeOnABakedLightmap) {
+  if (const std::string why = wavelet::test::pywt_unavailable(); !why.empty()) GTEST_SKIP() << why;
+  const std::string in = LM_SOURCE_DIR "/tests/cli/wavelet/data/demo_96.exr";
+  expect_cli_bands_match_pywt(test::scratch_dir(), in, exr::read_exr(in).image);
 }
 
 TEST(WaveletCli, ThreadCountDoesNotChangeTheTexels) {
