@@ -1,0 +1,73 @@
+// remap: applies the warp that `relax` computed to the scene's lightmap UVs
+// (METHOD.md §3 "New UVs"). Every vertex's TEXCOORD_1 goes through the warp
+// once; where the warp bends triangles the mesh is refined (or, with
+// --no-refine, the warp damped); the new layout is validated with exact
+// predicates and only a valid one is written.
+#include <fstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/run_tool.h"
+#include "core/atomic_write.h"
+#include "core/error.h"
+#include "scene/scene_io.h"
+#include "warp/remap.h"
+#include "warp/warp_grid.h"
+
+namespace {
+
+struct Args {
+  std::string mesh, warp, output, report;
+  bool no_refine = false;
+  lm::warp::RemapOptions remap;
+};
+
+void add_options(CLI::App& app, Args& a) {
+  app.add_option("mesh", a.mesh, "Scene with lightmap UVs (TEXCOORD_1), as written by unwrap")->required();
+  app.add_option("warp", a.warp, "Warp EXR from relax ((W+1)x(H+1) nodes, channels u, v)")->required();
+  app.add_option("-o,--output", a.output, "Output scene with the remapped lightmap UVs")->required();
+  app.add_flag("--no-refine", a.no_refine,
+               "Keep the triangles as they are; damp the warp locally where the layout would not validate");
+  app.add_option("--tolerance", a.remap.tolerance,
+                 "Texels a triangle's straight image may depart from the warp before it is refined")
+      ->check(CLI::Range(1e-3, 1e3))
+      ->capture_default_str();
+  app.add_option("--report", a.report, "Write a JSON report (counts, texel density change, validation)");
+}
+
+void run_remap(Args& a) {
+  const lm::scene::Scene scene = lm::scene::read_scene(a.mesh);
+  bool has_uvs = false;
+  for (const auto& m : scene.meshes) has_uvs |= m.has_lightmap_uvs();
+  if (!has_uvs) throw lm::Error(a.mesh, "no mesh has lightmap UVs (TEXCOORD_1): run unwrap first");
+  const int resolution = scene.atlas.resolution;
+  if (resolution <= 0) lm::cli::warn(a.mesh + ": no atlas resolution recorded; taking the warp's, no gutter check");
+  const lm::warp::WarpGrid warp = lm::warp::read_warp(a.warp, resolution, resolution);
+  a.remap.refine = !a.no_refine;
+  const lm::warp::RemapResult result = lm::warp::remap_scene(scene, warp, a.remap);
+  if (result.report.vertices_damped > 0) {
+    lm::cli::warn("warp damped at " + std::to_string(result.report.vertices_damped) +
+                  " vertices to keep the layout valid (run without --no-refine to follow it instead)");
+  }
+  lm::scene::write_scene(a.output, result.scene);
+  if (!a.report.empty()) {
+    const std::string json = lm::warp::report_json(result.report);
+    lm::write_atomically(a.report, [&](const std::string& path) {
+      std::ofstream out(path, std::ios::binary);
+      out << json;
+      if (!out.flush()) throw lm::Error(a.report, "cannot write the report");
+    });
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Apply a relaxed warp to a scene's lightmap UVs, refining where it bends triangles; "
+               "the new layout is validated (no flip, overlap, UV outside [0, 1] or squeezed gutter).\n"
+               "Example: remap scene.gltf warp.exr -o remapped.gltf --tolerance 0.5 --report remap.json"};
+  Args args;
+  add_options(app, args);
+  return lm::cli::run_tool(app, argc, argv, [&] { run_remap(args); });
+}
