@@ -193,6 +193,7 @@ void check_options(const BakeOptions& o, const std::string& path) {
   if (o.bounces < 1 || o.bounces > 64) throw Error(path, "bounces must be in [1, 64]");
   if (!std::isfinite(o.ao_distance) || o.ao_distance < 0) throw Error(path, "ao-distance must be finite and >= 0");
   if (o.tile_size < 1) throw Error(path, "tile size must be >= 1");
+  if (o.validity_rays < 0 || o.validity_rays > 64) throw Error(path, "validity rays must be in [0, 64]");
 }
 
 BakeResult bake(const BakeScene& scene, const BakeOptions& options, const std::string& path) {

@@ -33,21 +33,48 @@ bool triangle_overlaps_texel(const Vector2d& a, const Vector2d& b, const Vector2
 
 namespace {
 
+// The x extent and y extent of triangle (a, b, c) clipped to the slab y ∈ [y0, y0 + 1].
+bool slab_extent(const Vector2d (&v)[3], double y0, double& lo, double& hi, double& height) {
+  lo = std::numeric_limits<double>::infinity();
+  hi = -lo;
+  double ylo = lo, yhi = -lo;
+  auto add = [&](double x, double y) {
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+    ylo = std::min(ylo, y);
+    yhi = std::max(yhi, y);
+  };
+  for (int i = 0; i < 3; ++i) {
+    const Vector2d& p = v[i];
+    const Vector2d& q = v[(i + 1) % 3];
+    if (p.y() >= y0 && p.y() <= y0 + 1) add(p.x(), p.y());
+    for (double line : {y0, y0 + 1}) {
+      if ((p.y() - line) * (q.y() - line) < 0) add(p.x() + (q.x() - p.x()) * (line - p.y()) / (q.y() - p.y()), line);
+    }
+  }
+  height = yhi - ylo;
+  return lo <= hi;
+}
+
 template <typename Visit>
 void for_each_overlap(const Geometry& g, int width, int height, Visit visit) {
   const Vector2d scale(width, height);
   for (int t = 0; t < g.triangle_count(); ++t) {
     if (!g.receiver[std::size_t(t)]) continue;
     const Eigen::Vector3i& f = g.F[std::size_t(t)];
-    const Vector2d a = g.UV[std::size_t(f[0])].cwiseProduct(scale);
-    const Vector2d b = g.UV[std::size_t(f[1])].cwiseProduct(scale);
-    const Vector2d c = g.UV[std::size_t(f[2])].cwiseProduct(scale);
-    const Vector2d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
-    const int x0 = std::max(0, int(std::floor(lo.x())) - 1), x1 = std::min(width - 1, int(std::floor(hi.x())));
+    const Vector2d v[3] = {g.UV[std::size_t(f[0])].cwiseProduct(scale), g.UV[std::size_t(f[1])].cwiseProduct(scale),
+                           g.UV[std::size_t(f[2])].cwiseProduct(scale)};
+    const Vector2d lo = v[0].cwiseMin(v[1]).cwiseMin(v[2]), hi = v[0].cwiseMax(v[1]).cwiseMax(v[2]);
     const int y0 = std::max(0, int(std::floor(lo.y())) - 1), y1 = std::min(height - 1, int(std::floor(hi.y())));
     for (int y = y0; y <= y1; ++y) {
+      double xlo, xhi, slab_height;
+      if (!slab_extent(v, y, xlo, xhi, slab_height)) continue;
+      const int x0 = std::max(0, int(std::floor(xlo)) - 1), x1 = std::min(width - 1, int(std::floor(xhi)));
       for (int x = x0; x <= x1; ++x) {
-        if (triangle_overlaps_texel(a, b, c, x, y)) visit(y * width + x, t);
+        // Columns strictly inside the slab's span overlap when the slab piece has height;
+        // the ends (and flat pieces) take the exact test.
+        const bool inside = slab_height > 0 && x > xlo && x + 1 < xhi;
+        if (inside || triangle_overlaps_texel(v[0], v[1], v[2], x, y)) visit(y * width + x, t);
       }
     }
   }

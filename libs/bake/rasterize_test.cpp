@@ -60,6 +60,28 @@ TEST(Rasterize, CoversExactlyTheTexelsATriangleOverlaps) {
   }
 }
 
+TEST(Rasterize, ScanlineSpansAgreeWithTheExactTestOnEveryTexel) {
+  Rng rng(5, 0);
+  for (int trial = 0; trial < 40; ++trial) {
+    lm::scene::Scene scene;
+    const int m = test::add_material(scene, Vector3d(1, 1, 1));
+    std::vector<Vector2d> uv;
+    for (int k = 0; k < 3; ++k) uv.emplace_back(rng.uniform(), rng.uniform());
+    if (trial % 4 == 0) uv[2] = Vector2d(uv[1].x(), uv[0].y());  // axis-aligned edges on texel lines
+    test::add_mesh(scene, {{uv[0].x(), uv[0].y(), 0}, {uv[1].x(), uv[1].y(), 0}, {uv[2].x(), uv[2].y(), 0}},
+                   {{0, 1, 2}}, uv, m);
+    const Geometry g = flatten_scene(scene, "t");
+    if (!g.receiver[0]) continue;
+    const TexelCover cover = rasterize(g, 16, 16);
+    for (int y = 0; y < 16; ++y) {
+      for (int x = 0; x < 16; ++x) {
+        const bool exact = triangle_overlaps_texel(uv[0] * 16, uv[1] * 16, uv[2] * 16, x, y);
+        EXPECT_EQ(cover.is_covered(y * 16 + x), exact) << trial << " " << x << "," << y;
+      }
+    }
+  }
+}
+
 TEST(Rasterize, ThinSliverStillGetsEveryTexelItCrosses) {
   // A needle from texel (0, 0) to texel (9, 0), far thinner than a texel.
   const Vector2d a(0.5, 0.5), b(9.5, 0.5), c(9.5, 0.5001);

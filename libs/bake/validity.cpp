@@ -1,29 +1,63 @@
 #include "bake/validity.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "bake/sampling.h"
 #include "core/random.h"
 
 namespace lm::bake {
+
+namespace {
+
+// Cosine-distributed directions in a local frame (z = normal), stratified by
+// the (0,2) sequence; each point turns the set by its own random angle.
+const std::vector<Vector3d>& local_directions(int count) {
+  thread_local std::vector<Vector3d> directions;
+  if (int(directions.size()) != count) {
+    directions.clear();
+    for (int i = 0; i < count; ++i) directions.push_back(cosine_direction(Vector3d(0, 0, 1), sample_02(std::uint32_t(i), 0, 0)));
+  }
+  return directions;
+}
+
+}  // namespace
 
 bool is_valid_point(const lm::trace::TraceScene& scene, const Geometry& geometry, const SurfacePoint& point,
                     const ValidityOptions& options, std::uint64_t seed, std::uint64_t key,
                     std::uint64_t& rays_traced) {
   if (options.rays <= 0) return true;
   Rng rng(seed ^ 0x76616c6964ull, key);  // its own stream: validity never shifts the lighting samples
-  const auto shift_x = std::uint32_t(rng.next_u64()), shift_y = std::uint32_t(rng.next_u64());
+  const double angle = 2.0 * M_PI * rng.uniform();
+  const double c = std::cos(angle), s = std::sin(angle);
+  Vector3d t, b;
+  orthonormal_basis(point.ng, t, b);
+  const Vector3d tu = c * t + s * b, bu = -s * t + c * b;
+  const std::vector<Vector3d>& local = local_directions(options.rays);
   const int limit = int(options.backface_fraction * options.rays);
+  lm::trace::Ray rays[64];
+  lm::trace::Hit hits[64];
   int back = 0;
-  for (int i = 0; i < options.rays; ++i) {
-    lm::trace::Ray ray;
-    ray.direction = cosine_direction(point.ng, sample_02(std::uint32_t(i), shift_x, shift_y));
-    ray.origin = lm::trace::offset_origin(point.p, point.ng, ray.direction, scene.ray_offset());
-    const lm::trace::Hit hit = scene.intersect(ray);
-    ++rays_traced;
-    if (hit.found && !geometry.double_sided[std::size_t(hit.primitive)] &&
-        geometry.face_normal[std::size_t(hit.primitive)].dot(ray.direction) > 0.0) {
-      if (++back > limit) return false;
+  // Batches sized so that a batch without back faces decides "valid":
+  // after n rays with no back face, the rest cannot exceed the limit.
+  for (int begin = 0; begin < options.rays;) {
+    const int n = std::min({options.rays - begin, std::max(1, options.rays - limit - back), 64});
+    for (int i = 0; i < n; ++i) {
+      const Vector3d& d = local[std::size_t(begin + i)];
+      rays[i].direction = (d.x() * tu + d.y() * bu + d.z() * point.ng).normalized();
+      rays[i].origin = lm::trace::offset_origin(point.p, point.ng, rays[i].direction, scene.ray_offset());
     }
-    if (back + (options.rays - 1 - i) <= limit) return true;  // the rest cannot tip it
+    scene.intersect(rays, hits, std::size_t(n));
+    rays_traced += std::uint64_t(n);
+    for (int i = 0; i < n; ++i) {
+      const auto prim = std::size_t(hits[i].primitive);
+      if (hits[i].found && !geometry.double_sided[prim] && geometry.face_normal[prim].dot(rays[i].direction) > 0.0) {
+        ++back;
+      }
+    }
+    begin += n;
+    if (back > limit) return false;
+    if (back + (options.rays - begin) <= limit) return true;  // the rest cannot tip it
   }
   return back <= limit;
 }

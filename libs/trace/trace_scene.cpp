@@ -141,6 +141,38 @@ Hit TraceScene::intersect(const Ray& ray) const {
   return hit;
 }
 
+void TraceScene::intersect(const Ray* rays, Hit* hits, std::size_t count) const {
+  if (count == 0) return;
+  if (log_) {
+    std::lock_guard<std::mutex> lock(log_->mutex);
+    log_->closest.insert(log_->closest.end(), rays, rays + count);
+  }
+  constexpr std::size_t kStream = 16;
+  RTCRayHit batch[kStream];
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  for (std::size_t begin = 0; begin < count; begin += kStream) {
+    const std::size_t n = std::min(kStream, count - begin);
+    for (std::size_t i = 0; i < n; ++i) {
+      batch[i].ray = to_rtc(rays[begin + i]);
+      batch[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      batch[i].hit.primID = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect1M(impl_->scene, &context, batch, unsigned(n), sizeof(RTCRayHit));
+    for (std::size_t i = 0; i < n; ++i) {
+      Hit& hit = hits[begin + i];
+      hit = Hit{};
+      if (batch[i].hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+      hit.found = true;
+      hit.t = batch[i].ray.tfar;
+      hit.primitive = int(batch[i].hit.primID);
+      hit.u = batch[i].hit.u;
+      hit.v = batch[i].hit.v;
+    }
+  }
+}
+
 bool TraceScene::occluded(const Ray& ray) const {
   if (log_) {
     std::lock_guard<std::mutex> lock(log_->mutex);

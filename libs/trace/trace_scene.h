@@ -74,6 +74,8 @@ class TraceScene {
   TraceScene& operator=(const TraceScene&) = delete;
 
   Hit intersect(const Ray& ray) const;
+  /// Closest hits of `count` rays in one stream (rtcIntersect1M); hits[i] for rays[i].
+  void intersect(const Ray* rays, Hit* hits, std::size_t count) const;
   bool occluded(const Ray& ray) const;
   /// Traces `count` occlusion rays in one stream (rtcOccluded1M); `coherent`
   /// tells Embree the rays share origins or directions (a tile towards one light).

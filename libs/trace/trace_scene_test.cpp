@@ -118,6 +118,31 @@ TEST(TraceScene, OffsetScalesWithTheSceneSoNoSelfHitsAtAnyScale) {
   }
 }
 
+TEST(TraceScene, ClosestHitStreamAgreesWithSingleRays) {
+  std::vector<float> V;
+  std::vector<int> F;
+  add_square(V, F, 0.5, 1.0);
+  add_square(V, F, 1.5, 2.0);
+  const TraceScene scene = make_scene(V, F);
+  Rng rng(9, 0);
+  std::vector<Ray> rays(77);
+  for (Ray& ray : rays) {
+    ray.origin = Vector3d(2 * rng.uniform() - 1, 2 * rng.uniform() - 1, 0.0);
+    ray.direction = Vector3d(rng.uniform() - 0.5, rng.uniform() - 0.5, 1.0).normalized();
+  }
+  std::vector<Hit> hits(rays.size());
+  scene.intersect(rays.data(), hits.data(), rays.size());
+  int found = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const Hit single = scene.intersect(rays[i]);
+    EXPECT_EQ(hits[i].found, single.found) << i;
+    EXPECT_EQ(hits[i].primitive, single.primitive) << i;
+    EXPECT_FLOAT_EQ(float(hits[i].t), float(single.t)) << i;
+    found += single.found;
+  }
+  EXPECT_GT(found, 40);
+}
+
 TEST(TraceScene, BadIndexThrowsOneLineError) {
   std::vector<float> V{0, 0, 0, 1, 0, 0, 0, 1, 0};
   std::vector<int> F{0, 1, 3};
