@@ -1,5 +1,7 @@
 #include "evaluate/evaluate.h"
 
+#include <algorithm>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -37,7 +39,10 @@ LayoutResult evaluate_layout(const LayoutInput& input, const Evaluation& ev) {
       if (r.has_errors) r.value[i] = lightmap_value(*input.lightmap, p.uv);
     }
   });
-  for (double d : distance) r.max_distance = std::max(r.max_distance, d);
+  for (double d : distance) {
+    r.max_distance = std::max(r.max_distance, d);
+    if (d > kFarFraction * ev.scene_diagonal) ++r.far_points;
+  }
   std::vector<char> elsewhere(n);
   for (std::size_t i = 0; i < n; ++i) elsewhere[i] = !ev.is_transition[i];
   if (r.has_errors) {
@@ -63,6 +68,7 @@ Evaluation evaluate(const lm::scene::Scene& scene, const std::string& scene_path
   ev.points = sample_surface(receivers, options.points, options.reference.seed);
   const ReferenceScene reference(scene, options.reference);
   ev.transition_radius = reference.transition_radius();
+  ev.scene_diagonal = reference.diagonal();
   const std::size_t n = ev.points.size();
   ev.reference.assign(n, Vector3d::Zero());
   ev.is_transition.assign(n, 0);

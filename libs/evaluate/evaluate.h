@@ -16,6 +16,10 @@
 
 namespace lm::evaluate {
 
+/// A point further than this fraction of the scene's diagonal from a layout's
+/// surface was not found on it: the layout is probably of another scene.
+inline constexpr double kFarFraction = 1e-4;
+
 struct EvaluateOptions {
   int points = 10000;  ///< N: points on the receivers
   ReferenceOptions reference;
@@ -40,6 +44,7 @@ struct LayoutResult {
   double density_elsewhere = 0;   ///< mean texels/m² at the other points
   double density_all = 0;
   double max_distance = 0;  ///< metres, largest gap between a point and the layout's surface
+  int far_points = 0;       ///< points further than kFarFraction × scene diagonal from it
   std::vector<Eigen::Vector3d> value;  ///< per point, lux (empty without a lightmap)
   std::vector<double> density;         ///< per point, texels/m²
 };
@@ -48,6 +53,7 @@ struct Evaluation {
   std::string scene_path;
   EvaluateOptions options;
   double transition_radius = 0;  ///< metres, as used
+  double scene_diagonal = 0;     ///< metres
   int transition_count = 0;
   std::vector<SurfacePoint> points;
   std::vector<Eigen::Vector3d> reference;  ///< per point, lux

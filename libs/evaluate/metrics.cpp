@@ -34,7 +34,10 @@ ErrorStats error_stats(const std::vector<Eigen::Vector3d>& value, const std::vec
     irradiance += reference[i].mean();
   }
   s.count = int(errors.size());
-  if (s.count == 0) return s;
+  if (s.count == 0) {
+    s.relative_rmse = std::numeric_limits<double>::quiet_NaN();
+    return s;
+  }
   s.rmse = std::sqrt(squared / s.count);
   s.mean_abs = absolute / s.count;
   s.mean_reference = irradiance / s.count;
@@ -51,7 +54,7 @@ double selected_mean(const std::vector<double>& values, const std::vector<char>&
     sum += values[i];
     ++count;
   }
-  return count > 0 ? sum / count : 0.0;
+  return count > 0 ? sum / count : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace lm::evaluate

@@ -13,7 +13,7 @@ namespace lm::evaluate {
 struct ErrorStats {
   int count = 0;
   double rmse = 0;            ///< lux
-  double relative_rmse = 0;   ///< RMSE / mean reference irradiance; NaN when that mean is 0
+  double relative_rmse = 0;   ///< RMSE / mean reference irradiance; NaN when that mean is 0 or no point is selected
   double mean_abs = 0;        ///< lux
   double p99 = 0;             ///< 99th percentile of the point errors, lux
   double mean_reference = 0;  ///< mean over points of the R, G, B mean, lux
@@ -30,7 +30,7 @@ double quantile(std::vector<double> values, double q);
 ErrorStats error_stats(const std::vector<Eigen::Vector3d>& value, const std::vector<Eigen::Vector3d>& reference,
                        const std::vector<char>& selected = {});
 
-/// Mean of `values` over the selected points (all when empty); 0 when none is.
+/// Mean of `values` over the selected points (all when empty); NaN when none is.
 double selected_mean(const std::vector<double>& values, const std::vector<char>& selected = {});
 
 }  // namespace lm::evaluate

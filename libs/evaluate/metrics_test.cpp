@@ -48,6 +48,8 @@ TEST(ErrorStats, SelectionRestrictsThePoints) {
   EXPECT_NEAR(s.rmse, 3.0, 1e-12);
   const ErrorStats none = error_stats(value, reference, {0, 0, 0, 0});
   EXPECT_EQ(none.count, 0);
+  EXPECT_TRUE(std::isnan(none.relative_rmse));
+  EXPECT_TRUE(std::isnan(selected_mean({1, 2}, {0, 0})));
   const ErrorStats dark = error_stats(value, std::vector<Vector3d>(4, Vector3d::Zero()));
   EXPECT_TRUE(std::isnan(dark.relative_rmse));
   // Against a zero reference the errors are the values' sizes 1, 4, 1, 2.

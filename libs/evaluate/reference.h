@@ -49,6 +49,8 @@ class ReferenceScene {
   PointReference at(const SurfacePoint& point, std::uint64_t key) const;
 
   double transition_radius() const { return radius_; }
+  /// Bounding-box diagonal of the whole scene, metres.
+  double diagonal() const { return occluders_->diagonal(); }
   const bake::LightSet& lights() const { return lights_; }
 
  private:

@@ -19,17 +19,20 @@ std::string number(double x, const char* format = "%.6g") {
   return buffer;
 }
 
+std::string times(double x) { return std::isfinite(x) ? number(x, "%.4g") + "x" : "n/a"; }
+
 nlohmann::json finite(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 std::string row(const char* label, const ErrorStats& s, bool has_errors, double density) {
   char buffer[256];
-  if (has_errors) {
+  if (has_errors && s.count > 0) {
     std::snprintf(buffer, sizeof buffer, "  %-12s %8d %12s %10s %12s %12s %12s %12s\n", label, s.count,
                   number(s.rmse).c_str(), number(s.relative_rmse, "%.4f").c_str(), number(s.mean_abs).c_str(),
                   number(s.p99).c_str(), number(s.mean_reference).c_str(), number(density).c_str());
   } else {
-    std::snprintf(buffer, sizeof buffer, "  %-12s %8s %12s %10s %12s %12s %12s %12s\n", label, "", "-", "-", "-",
-                  "-", "-", number(density).c_str());
+    const std::string count = has_errors ? std::to_string(s.count) : std::string();
+    std::snprintf(buffer, sizeof buffer, "  %-12s %8s %12s %10s %12s %12s %12s %12s\n", label, count.c_str(), "-", "-",
+                  "-", "-", "-", number(density).c_str());
   }
   return buffer;
 }
@@ -69,20 +72,16 @@ std::string format_table(const Evaluation& ev) {
                   "rel RMSE", "mean|e| lx", "p99 lx", "mean E lx", "texels/m2");
     out += header;
     out += row("all", layout.all, layout.has_errors, layout.density_all);
-    if (!layout.has_errors) {
-      out.replace(out.size() - 1, 1, "  (" + std::to_string(ev.points.size()) + " points)\n");
-    }
     out += row("transitions", layout.transition, layout.has_errors, layout.density_transition);
     out += row("elsewhere", layout.elsewhere, layout.has_errors, layout.density_elsewhere);
   }
   if (ev.layouts.size() >= 2) {
     const Comparison c = compare(ev.layouts[0], ev.layouts[1]);
-    out += "\nfirst / second layout: texel density at transitions " + number(c.density_transition, "%.4g") +
-           "x, elsewhere " + number(c.density_elsewhere, "%.4g") + "x, overall " + number(c.density_all, "%.4g") +
-           "x\n";
+    out += "\nfirst / second layout: texel density at transitions " + times(c.density_transition) + ", elsewhere " +
+           times(c.density_elsewhere) + ", overall " + times(c.density_all) + "\n";
     if (ev.layouts[0].has_errors && ev.layouts[1].has_errors) {
-      out += "first / second layout: RMSE at transitions " + number(c.rmse_transition, "%.4g") + "x, elsewhere " +
-             number(c.rmse_elsewhere, "%.4g") + "x, overall " + number(c.rmse_all, "%.4g") + "x\n";
+      out += "first / second layout: RMSE at transitions " + times(c.rmse_transition) + ", elsewhere " +
+             times(c.rmse_elsewhere) + ", overall " + times(c.rmse_all) + "\n";
     }
   }
   return out;
@@ -112,6 +111,7 @@ std::string format_json(const Evaluation& ev) {
                           {"transition", finite(layout.density_transition)},
                           {"elsewhere", finite(layout.density_elsewhere)}};
     l["max_distance_m"] = layout.max_distance;
+    l["far_points"] = layout.far_points;
     layouts.push_back(l);
   }
   doc["layouts"] = layouts;
@@ -125,6 +125,35 @@ std::string format_json(const Evaluation& ev) {
                          {"rmse_ratio_all", finite(c.rmse_all)}};
   }
   return doc.dump(2) + "\n";
+}
+
+std::string format_csv(const Evaluation& ev) {
+  std::string out = "x,y,z,transition,reference";
+  for (std::size_t l = 0; l < ev.layouts.size(); ++l) {
+    const std::string k = std::to_string(l);
+    out += ",value" + k + ",error" + k + ",density" + k;
+  }
+  out += "\n";
+  char buffer[96];
+  for (std::size_t i = 0; i < ev.points.size(); ++i) {
+    const Vector3d& p = ev.points[i].position;
+    std::snprintf(buffer, sizeof buffer, "%.9g,%.9g,%.9g,%d,%.9g", p.x(), p.y(), p.z(), int(ev.is_transition[i]),
+                  ev.reference[i].mean());
+    out += buffer;
+    for (const LayoutResult& layout : ev.layouts) {
+      if (layout.has_errors) {
+        std::snprintf(buffer, sizeof buffer, ",%.9g,%.9g", layout.value[i].mean(),
+                      point_error(layout.value[i], ev.reference[i]));
+        out += buffer;
+      } else {
+        out += ",,";
+      }
+      std::snprintf(buffer, sizeof buffer, ",%.9g", layout.density[i]);
+      out += buffer;
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 }  // namespace lm::evaluate

@@ -24,4 +24,9 @@ std::string format_table(const Evaluation& evaluation);
 /// The same as a JSON document (NaN written as null), newline-terminated.
 std::string format_json(const Evaluation& evaluation);
 
+/// One CSV row per point: position (m), transition flag, reference irradiance
+/// (lux, R G B mean), then per layout its value (lux, mean) — empty without a
+/// lightmap —, error (lux, point_error) and texel density (texels/m²).
+std::string format_csv(const Evaluation& evaluation);
+
 }  // namespace lm::evaluate
