@@ -1,0 +1,87 @@
+// preview: pictures of a lightmap on its scene, and of a UV layout.
+#include <optional>
+
+#include "cli/run_tool.h"
+#include "core/error.h"
+#include "exr/exr_io.h"
+#include "exr/png_io.h"
+#include "render/layout_picture.h"
+#include "render/render.h"
+#include "scene/scene_io.h"
+
+namespace {
+
+struct PreviewOptions {
+  std::string scene_path, lightmap_path, output;
+  std::string compare_scene, compare_lightmap;  ///< a second layout, shown on the right
+  std::string camera;
+  std::string layout_warp;
+  bool layout = false;
+  bool texel_grid = false;
+  double exposure = 0.0;
+  int width = 960, height = 720;
+};
+
+void add_preview_options(CLI::App& app, PreviewOptions& o) {
+  app.add_option("scene", o.scene_path, "Scene (glTF) whose TEXCOORD_1 the lightmap uses")->required();
+  app.add_option("lightmap", o.lightmap_path, "Lightmap EXR (RGB irradiance, lux); not with --layout");
+  app.add_option("-o", o.output, "Output PNG")->required();
+  app.add_option("--compare", o.compare_scene, "A second scene (other layout) shown on the right");
+  app.add_option("--compare-lightmap", o.compare_lightmap, "The second scene's lightmap");
+  app.add_option("--camera", o.camera, "ex,ey,ez,tx,ty,tz[,fov]: eye, target (metres), vertical field of view (degrees); default frames the scene");
+  app.add_option("--size", o.width, "Picture width in pixels (height 3/4 of it; --layout: square)")->check(CLI::Range(16, 8192))->capture_default_str();
+  app.add_option("--exposure", o.exposure, "Exposure offset in stops over the automatic exposure")->capture_default_str();
+  app.add_flag("--texel-grid", o.texel_grid, "Draw the lightmap's texel borders on the surface");
+  app.add_flag("--layout", o.layout, "Draw the UV layout (charts, gutters) instead of a view");
+  app.add_option("--warp", o.layout_warp, "With --layout: draw this warp EXR's grid over the layout");
+  app.footer("Example: preview out/demo/final.gltf out/demo/final.exr --texel-grid -o view.png");
+}
+
+lm::Image view_of(const std::string& scene_path, const std::string& lightmap_path, const lm::render::Camera* fixed,
+                  const PreviewOptions& o, lm::render::Camera* used) {
+  const lm::scene::Scene scene = lm::scene::read_scene(scene_path);
+  const lm::exr::ExrFile lightmap = lm::exr::read_exr(lightmap_path);
+  lm::exr::require_channels(lightmap_path, lightmap.image, {"R", "G", "B"});
+  lm::render::Camera camera = fixed ? *fixed : lm::render::framing_camera(scene, o.width, o.width * 3 / 4);
+  if (!fixed && !o.camera.empty()) camera = lm::render::parse_camera(o.camera, camera);
+  if (used) *used = camera;
+  lm::render::RenderOptions render;
+  render.texel_grid = o.texel_grid;
+  return lm::render::render_radiance(scene, lightmap.image, camera, render);
+}
+
+void run_preview(const PreviewOptions& o) {
+  if (o.layout) {
+    const lm::scene::Scene scene = lm::scene::read_scene(o.scene_path);
+    std::optional<lm::exr::ExrFile> warp;
+    if (!o.layout_warp.empty()) {
+      warp = lm::exr::read_exr(o.layout_warp);
+      lm::exr::require_channels(o.layout_warp, warp->image, {"u", "v"});
+    }
+    lm::render::LayoutPictureOptions options;
+    options.size = o.width;
+    lm::exr::write_png(o.output, lm::render::layout_picture(scene, warp ? &warp->image : nullptr, options));
+    return;
+  }
+  if (o.lightmap_path.empty()) throw lm::Error(o.scene_path, "a view needs a lightmap EXR (or --layout)");
+  lm::render::Camera camera;
+  const lm::Image left = view_of(o.scene_path, o.lightmap_path, nullptr, o, &camera);
+  const double scale = lm::render::auto_exposure_scale(left, o.exposure);
+  lm::Image picture = lm::render::tone_map(left, scale);
+  if (!o.compare_scene.empty()) {
+    if (o.compare_lightmap.empty()) throw lm::Error(o.compare_scene, "--compare needs --compare-lightmap");
+    // One camera and one exposure for both, so the two layouts compare honestly.
+    const lm::Image right = view_of(o.compare_scene, o.compare_lightmap, &camera, o, nullptr);
+    picture = lm::render::side_by_side(picture, lm::render::tone_map(right, scale));
+  }
+  lm::exr::write_png(o.output, picture);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Pictures of a scene lit by its lightmap (optionally two layouts side by side), or of a UV layout."};
+  PreviewOptions options;
+  add_preview_options(app, options);
+  return lm::cli::run_tool(app, argc, argv, [&] { run_preview(options); });
+}
