@@ -119,7 +119,7 @@ Lattice fine_lattice(const Gradient& g, const RelaxOptions& o) {
         rest[c] = 1.0;
         comp[c] = 1.0 / o.rigidity;
       } else {
-        rest[c] = std::clamp(mass[c] / mean, o.min_scale, o.max_scale);
+        rest[c] = std::clamp(mass[c] / mean, std::sqrt(o.min_scale), std::sqrt(o.max_scale));
         comp[c] = rest[c];
       }
     }

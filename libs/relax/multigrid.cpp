@@ -140,6 +140,12 @@ void spring_residual(const Lattice& L, std::vector<double>& rx, std::vector<doub
         const std::size_t e = std::size_t(j - 1) * std::size_t(W + 1) + std::size_t(i), m = n - std::size_t(W + 1);
         fx += L.ev_w[e] * (L.x[m] - L.x[n]), fy += L.ev_w[e] * (L.y[m] + L.ev_rest[e] - L.y[n]);
       }
+      // Boundary::Same: a border node pressed against the border is held
+      // there by the clamp, so its outward force is not an error to correct.
+      if (L.clamp_border) {
+        if ((L.x[n] <= L.x0 && fx < 0) || (L.x[n] >= L.x1 && fx > 0)) fx = 0;
+        if ((L.y[n] <= L.y0 && fy < 0) || (L.y[n] >= L.y1 && fy > 0)) fy = 0;
+      }
       rx[n] = (L.kind[n] & kHoldX) ? 0.0 : fx;
       ry[n] = (L.kind[n] & kHoldY) ? 0.0 : fy;
     }
