@@ -58,6 +58,7 @@ std::vector<std::size_t> weld(const VertexCloud& cloud, double radius) {
 struct EdgeRecord {
   std::size_t key_from, key_to;
   std::size_t from, to;
+  std::size_t triangle;
 };
 
 // A bilinear lookup minus another, as up to 8 (texel, weight) terms.
@@ -115,7 +116,7 @@ double residual(const Sample& sample, const std::vector<float>& x) {
 
 }  // namespace
 
-std::vector<SeamEdge> find_seams(const scene::Scene& scene, double weld_tolerance) {
+std::vector<SeamEdge> find_seams(const scene::Scene& scene, const SeamSearch& search) {
   VertexCloud cloud;
   std::vector<std::array<std::size_t, 3>> triangles;
   for (const scene::Mesh& mesh : scene.meshes) {
@@ -133,16 +134,28 @@ std::vector<SeamEdge> find_seams(const scene::Scene& scene, double weld_toleranc
   if (cloud.position.empty()) return {};
   Eigen::Vector3d lo = cloud.position[0], hi = cloud.position[0];
   for (const Eigen::Vector3d& p : cloud.position) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  const std::vector<std::size_t> id = weld(cloud, std::max(weld_tolerance * (hi - lo).norm(), 1e-12));
+  const std::vector<std::size_t> id = weld(cloud, std::max(search.weld_tolerance * (hi - lo).norm(), 1e-12));
 
+  std::vector<Eigen::Vector3d> normal;  // unnormalised is enough for the angle; orientation does not matter
   std::vector<EdgeRecord> edges;
-  for (const auto& t : triangles)
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const auto& t = triangles[f];
+    normal.push_back((cloud.position[t[1]] - cloud.position[t[0]]).cross(cloud.position[t[2]] - cloud.position[t[0]]));
     for (int k = 0; k < 3; ++k) {
       std::size_t from = t[std::size_t(k)], to = t[std::size_t((k + 1) % 3)];
       if (id[from] == id[to]) continue;  // degenerate in world space
       if (id[from] > id[to]) std::swap(from, to);
-      edges.push_back({id[from], id[to], from, to});
+      edges.push_back({id[from], id[to], from, to, f});
     }
+  }
+  // Faces meeting at an edge are consistently oriented when they traverse it in opposite directions;
+  // the crease angle is then the angle between their normals (0 for a flat continuation).
+  auto crease_deg = [&](const EdgeRecord& a, const EdgeRecord& b) {
+    const Eigen::Vector3d &na = normal[a.triangle], &nb = normal[b.triangle];
+    const double length = na.norm() * nb.norm();
+    if (length == 0.0) return 0.0;
+    return std::acos(std::clamp(na.dot(nb) / length, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+  };
   std::sort(edges.begin(), edges.end(), [](const EdgeRecord& a, const EdgeRecord& b) {
     return std::tie(a.key_from, a.key_to, a.from, a.to) < std::tie(b.key_from, b.key_to, b.from, b.to);
   });
@@ -155,7 +168,8 @@ std::vector<SeamEdge> find_seams(const scene::Scene& scene, double weld_toleranc
     if (j - i == 2) {
       const EdgeRecord &a = edges[i], &b = edges[i + 1];
       const SeamEdge seam{cloud.uv[a.from], cloud.uv[a.to], cloud.uv[b.from], cloud.uv[b.to]};
-      if ((seam.a0 - seam.b0).norm() > kSameUv || (seam.a1 - seam.b1).norm() > kSameUv) seams.push_back(seam);
+      const bool is_split = (seam.a0 - seam.b0).norm() > kSameUv || (seam.a1 - seam.b1).norm() > kSameUv;
+      if (is_split && crease_deg(a, b) <= search.max_crease_deg + 1e-9) seams.push_back(seam);
     }
     i = j;
   }

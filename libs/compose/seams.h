@@ -33,12 +33,19 @@ struct SeamEdge {
   Eigen::Vector2d b0, b1;
 };
 
-/// The seams of the receivers of `scene` (meshes with lightmap UVs).
-/// Vertices closer than `weld_tolerance` × the scene's bounding-box diagonal
-/// count as one world point. Only edges shared by exactly two triangles are
-/// paired (non-manifold edges are skipped). Sorted, so the order depends on
-/// the scene only.
-std::vector<SeamEdge> find_seams(const scene::Scene& scene, double weld_tolerance = 1e-6);
+struct SeamSearch {
+  /// Vertices closer than this × the scene's bounding-box diagonal are one world point.
+  double weld_tolerance = 1e-6;
+  /// Largest angle between the normals of the two triangles of a seam, degrees.
+  /// 180 blends every seam; a smaller value keeps hard creases (a box's
+  /// corners) as sharp as they were baked.
+  double max_crease_deg = 180.0;
+};
+
+/// The seams of the receivers of `scene` (meshes with lightmap UVs). Only
+/// edges shared by exactly two triangles are paired (non-manifold edges are
+/// skipped). Sorted, so the order depends on the scene only.
+std::vector<SeamEdge> find_seams(const scene::Scene& scene, const SeamSearch& search = {});
 
 struct SeamOptions {
   int iterations = 64;          ///< Gauss–Seidel sweeps

@@ -59,6 +59,21 @@ TEST(FindSeams, SharedUvsAreNoSeamAndNearCoincidentVerticesWeld) {
   q.F << 0, 1, 2, 0, 2, 3;
   quad.meshes.push_back(q);
   EXPECT_TRUE(find_seams(quad).empty());
+
+  // The same quad cut along its diagonal into two charts: a seam with no crease at all.
+  q.V.conservativeResize(6, 3);
+  q.V.row(4) = q.V.row(0), q.V.row(5) = q.V.row(2);
+  q.UV1.conservativeResize(6, 2);
+  q.UV1.row(4) << 0.2, 0.3, q.UV1.row(5) << 0.8, 0.95;
+  q.F.row(1) << 4, 5, 3;
+  quad.meshes[0] = q;
+  EXPECT_EQ(find_seams(quad, SeamSearch{1e-6, 0.0}).size(), 1u);
+}
+
+TEST(FindSeams, MaxCreaseAngleKeepsTheCubesRightAngledEdgesApart) {
+  const UnwrappedCube cube = unwrapped_cube();
+  EXPECT_EQ(find_seams(cube.scene, SeamSearch{1e-6, 89.0}).size(), 0u);
+  EXPECT_EQ(find_seams(cube.scene, SeamSearch{1e-6, 91.0}).size(), 12u);
 }
 
 TEST(BlendSeams, SeamsOfTheCubeVanishOnTheSurface) {

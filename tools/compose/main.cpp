@@ -23,6 +23,7 @@ struct Args {
   int dilate = -1;  // -1: the scene's padding with --seams, else 2
   double exposure = 0.0;
   lm::compose::SeamOptions seam;
+  lm::compose::SeamSearch search;
 };
 
 std::vector<lm::compose::Layer> read_layers(const Args& args) {
@@ -63,7 +64,7 @@ void run_compose(const Args& args) {
   attributes["compose:filter"] = filter_name(filter);
   attributes["compose:dilate"] = std::to_string(dilation);
   if (!args.seams.empty()) {
-    const std::vector<SeamEdge> seams = find_seams(scene);
+    const std::vector<SeamEdge> seams = find_seams(scene, args.search);
     const SeamBlend blend = blend_seams(image, seams, args.seam);
     image = blend.image;
     char mismatch[64];
@@ -107,6 +108,10 @@ int main(int argc, char** argv) {
   app.add_option("--seams", args.seams, "Scene (glTF) whose UV seams to blend");
   app.add_option("--seam-iterations", args.seam.iterations, "Gauss-Seidel sweeps of the seam blend")
       ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--seam-max-angle", args.search.max_crease_deg,
+                 "Blend only seams whose two faces meet at most at this angle, degrees (180 = all)")
+      ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
   app.add_option("--filter", args.filter, "Smoothing inside the charts")
       ->check(CLI::IsMember({"none", "bilinear", "box"}))
