@@ -42,6 +42,8 @@ void add_punctual(const LightSet& lights, const TraceScene& scene, const std::ve
                   DirectStats& stats) {
   std::vector<OcclusionRay> rays;
   std::vector<std::pair<std::size_t, Vector3d>> pending;
+  rays.reserve(end - begin);
+  pending.reserve(end - begin);
   for (const auto& light : lights.punctual) {
     if (!may_reach(light, box)) continue;
     rays.clear();
@@ -74,6 +76,8 @@ void trace_area_samples(const LightSet& lights, const AreaLightPicker& picker, c
                         DirectStats& stats) {
   std::vector<OcclusionRay> rays;
   std::vector<std::pair<std::size_t, Vector3d>> pending;
+  rays.reserve(which.size() * std::size_t(last - first));
+  pending.reserve(rays.capacity());
   for (std::size_t i : which) {
     Visibility& v = vis[i - begin];
     for (int s = first; s < last; ++s) {

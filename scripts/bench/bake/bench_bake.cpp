@@ -1,4 +1,4 @@
-// Benchmarks of the baker on a floor with a box, lit by a point light
+// Benchmarks of the baker on a floor (4608 triangles) with boxes, lit by a point light
 // (hard shadows) or an emissive quad (soft shadows):
 //   BM_Bake/<scene>/<resolution>/<threads>   bake() time, rays, rays/s
 //   BM_Bare/<scene>/<resolution>/<threads>/<mode>
@@ -13,6 +13,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 #include <tbb/blocked_range.h>
@@ -28,12 +29,38 @@ using lm::bake::BakeOptions;
 using lm::bake::BakeScene;
 using Eigen::Vector3d;
 
-// Floor 8 m, box 1 × 1 × 1 m at the centre, light above to the side.
+// The floor (8 m) as a 48 × 48 grid of quads: 4608 triangles, the size of
+// the reference room, so Embree has real work per ray.
+void add_grid_floor(lm::scene::Scene& scene, int material) {
+  constexpr int kN = 48;
+  std::vector<Vector3d> V;
+  std::vector<Eigen::Vector2d> UV;
+  std::vector<Eigen::Vector3i> F;
+  for (int j = 0; j <= kN; ++j) {
+    for (int i = 0; i <= kN; ++i) {
+      V.emplace_back(8.0 * i / kN - 4.0, 8.0 * j / kN - 4.0, 0.0);
+      UV.emplace_back(double(i) / kN, double(j) / kN);
+    }
+  }
+  for (int j = 0; j < kN; ++j) {
+    for (int i = 0; i < kN; ++i) {
+      const int a = j * (kN + 1) + i;
+      F.emplace_back(a, a + 1, a + kN + 2);
+      F.emplace_back(a, a + kN + 2, a + kN + 1);
+    }
+  }
+  lm::bake::test::add_mesh(scene, V, F, UV, material);
+}
+
+// The grid floor with three boxes, lit by a point light (hard shadows) or
+// a 1 m² emitter at 2.5 m (soft shadows).
 lm::scene::Scene make_scene(bool soft) {
   lm::scene::Scene scene;
   const int grey = lm::bake::test::add_material(scene, Vector3d(0.7, 0.7, 0.7));
-  lm::bake::test::add_plane(scene, 8.0, 0.0, grey);
+  add_grid_floor(scene, grey);
   lm::bake::test::add_box(scene, Vector3d(-0.5, -0.5, 0), Vector3d(0.5, 0.5, 1.0), grey, false, false);
+  lm::bake::test::add_box(scene, Vector3d(1.5, -2.0, 0), Vector3d(2.0, -1.0, 0.6), grey, false, false);
+  lm::bake::test::add_box(scene, Vector3d(-2.5, 1.0, 0), Vector3d(-1.5, 1.4, 1.5), grey, false, false);
   if (soft) {
     const int emitter = lm::bake::test::add_material(scene, Vector3d::Zero(), Vector3d(20, 20, 20));
     lm::bake::test::add_quad(scene, 0.5, 1.5, 0.5, 1.5, 2.5, emitter, true);

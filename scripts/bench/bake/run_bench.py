@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""Runs bench_bake once and writes its tables into docs/bake.md.
+
+Usage: scripts/bench/bake/run_bench.py BUILD_DIR [--out docs/bake.md]
+
+All ratios come from one run (the machine is shared and noisy): the baker's
+rays/s over the bare Embree loop's rays/s on the same logged rays, the
+2-thread over the 1-thread bake time, and the early exit's time and error.
+"""
+import argparse
+import json
+import pathlib
+import subprocess
+import sys
+
+BEGIN = "<!-- bench:begin -->"
+END = "<!-- bench:end -->"
+
+
+def run(build):
+    exe = pathlib.Path(build) / "bin" / "bench_bake"
+    out = subprocess.run([str(exe), "--benchmark_format=json"], check=True, capture_output=True, text=True)
+    return json.loads(out.stdout)
+
+
+def parse(data):
+    rows = {}
+    for b in data["benchmarks"]:
+        name = b["name"].split("/")
+        rows[tuple(name[:-2] if name[-1] == "real_time" else name)] = b
+    return rows
+
+
+def tables(data):
+    rows = parse(data)
+    scene = {"0": "hard (point light)", "1": "soft (area light)"}
+    lines = ["| scene | res | threads | time (ms) | rays | Mrays/s | bare 1-ray Mrays/s | bare stream Mrays/s | baker / best bare |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    speedups = []
+    for s in ("0", "1"):
+        for res in ("512", "1024"):
+            t1 = rows.get(("BM_Bake", s, res, "1"))
+            for th in ("1", "2"):
+                b = rows.get(("BM_Bake", s, res, th))
+                if not b:
+                    continue
+                bare = [rows.get(("BM_Bare", s, res, "2", m)) for m in ("0", "1")]
+                bare_rate = [x["rays_per_s"] / 1e6 if x else float("nan") for x in bare]
+                rate = b["rays_per_s"] / 1e6
+                ratio = rate / max(bare_rate) if th == "2" else float("nan")
+                lines.append(f"| {scene[s]} | {res}² | {th} | {b['real_time']:.0f} | {b['rays']:.3g} | {rate:.2f} | "
+                             + (f"{bare_rate[0]:.2f} | {bare_rate[1]:.2f} | {ratio:.0%} |" if th == "2" else "| | |"))
+            t2 = rows.get(("BM_Bake", s, res, "2"))
+            if t1 and t2:
+                speedups.append(f"| {scene[s]} | {res}² | {t1['real_time'] / t2['real_time']:.2f}× |")
+    lines += ["", "| scene | res | 1 → 2 threads speed-up |", "|---|---|---|"] + speedups
+    lines += ["", "| early exit | time (ms) | rays | penumbra points | RMS error / peak vs 1024 spp |", "|---|---|---|---|---|"]
+    for arg, label in (("1", "on (8 first samples)"), ("0", "off")):
+        b = rows.get(("BM_EarlyExit", arg))
+        if b:
+            lines.append(f"| {label} | {b['real_time']:.0f} | {b['rays']:.3g} | {b['penumbra_points']:.0f} | "
+                         f"{b['rms_error_of_peak']:.2e} |")
+    ctx = data.get("context", {})
+    lines += ["", f"Machine: {ctx.get('num_cpus', '?')} CPUs at {ctx.get('mhz_per_cpu', '?')} MHz, "
+                  f"load average {ctx.get('load_avg', '?')} (shared with other jobs), {ctx.get('date', '')}."]
+    return "\n".join(lines)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("build")
+    parser.add_argument("--out", default=str(pathlib.Path(__file__).resolve().parents[3] / "docs" / "bake.md"))
+    parser.add_argument("--json", help="use this bench_bake JSON output instead of running it")
+    args = parser.parse_args()
+    data = json.load(open(args.json)) if args.json else run(args.build)
+    text = tables(data)
+    out = pathlib.Path(args.out)
+    doc = out.read_text() if out.exists() else f"{BEGIN}\n{END}\n"
+    head, rest = doc.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    out.write_text(head + BEGIN + "\n" + text + "\n" + END + tail)
+    print(text)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
