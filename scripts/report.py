@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""report.py OUTDIR BIN SCENE FINAL_LAYOUT FINAL_LIGHTMAP [--points N]
+
+Gathers one pipeline run into a single JSON document on standard output:
+every stage's command, time and peak memory (OUTDIR/.stages), the tools' own
+reports (atlas-report.json, remap*-report.json), and an `evaluate` run that
+compares the adaptive layout with the standard one on the same surface
+points (error and texel density at shadow edges and elsewhere).
+With --table, prints the short human-readable summary instead (the demo's).
+"""
+import json
+import pathlib
+import subprocess
+import sys
+
+
+def load_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def stage_records(out):
+    stages = sorted((out / ".stages").glob("*.json"), key=lambda p: p.stat().st_mtime)
+    return [load_json(p) for p in stages]
+
+
+def tool_reports(out):
+    reports = {}
+    for path in sorted(out.glob("*-report.json")):
+        reports[path.stem.removesuffix("-report")] = load_json(path)
+    return reports
+
+
+def evaluation(out, bin_dir, scene, final_layout, final_lightmap, points):
+    result = out / "evaluate.json"
+    subprocess.run([str(bin_dir / "evaluate"), scene, final_layout, final_lightmap,
+                    "--compare", str(out / "atlas.gltf"), str(out / "pass0.exr"),
+                    "--points", str(points), "--json", str(result), "--quiet"],
+                   check=True, stdout=subprocess.DEVNULL)
+    return load_json(result)
+
+
+def options(out):
+    folder = out / ".options"
+    return {p.name: p.read_text() for p in sorted(folder.glob("*"))} if folder.is_dir() else {}
+
+
+def table(report):
+    lines = ["stage              seconds   peak MiB"]
+    for stage in report["stages"]:
+        lines.append(f"{stage['stage']:<16} {stage['seconds']:>9.2f} {stage['peak_rss_kib'] / 1024:>10.1f}")
+    lines.append(f"{'total':<16} {sum(s['seconds'] for s in report['stages']):>9.2f}")
+    ev = report["evaluate"]
+    adaptive, standard = ev["layouts"][0], ev["layouts"][1]
+    lines.append("")
+    lines.append(f"texels: {standard['width']}x{standard['height']} in both layouts; "
+                 f"{ev['points']} surface points, {ev['transition_points']} at light/shadow transitions")
+    lines.append("                      standard    adaptive    ratio")
+    for key, label in (("transition", "at transitions"), ("elsewhere", "elsewhere")):
+        s, a = standard["texel_density"][key], adaptive["texel_density"][key]
+        lines.append(f"texels/m2 {label:<15} {s:>9.1f} {a:>11.1f} {a / s if s else 0:>8.2f}x")
+    for key, label in (("transition", "at transitions"), ("all", "overall")):
+        s, a = standard[key]["rmse"], adaptive[key]["rmse"]
+        lines.append(f"RMSE lx   {label:<15} {s:>9.4f} {a:>11.4f} {a / s if s else 0:>8.2f}x")
+    return "\n".join(lines)
+
+
+def main(argv):
+    if len(argv) >= 3 and argv[1] == "--table":
+        print(table(load_json(argv[2])))
+        return 0
+    if len(argv) < 6:
+        print(__doc__, file=sys.stderr)
+        return 2
+    out, bin_dir = pathlib.Path(argv[1]), pathlib.Path(argv[2])
+    scene, final_layout, final_lightmap = argv[3], argv[4], argv[5]
+    points = int(argv[argv.index("--points") + 1]) if "--points" in argv else 20000
+    report = {
+        "scene": scene,
+        "options": options(out),
+        "stages": stage_records(out),
+        "reports": tool_reports(out),
+        "evaluate": evaluation(out, bin_dir, scene, final_layout, final_lightmap, points),
+    }
+    json.dump(report, sys.stdout, indent=2)
+    print()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
