@@ -94,6 +94,21 @@ TEST(EvaluateCli, ConstantOffsetAndComparisonRatios) {
   EXPECT_GT(doc["comparison"]["rmse_ratio_all"].get<double>(), 100.0);
 }
 
+TEST(EvaluateCli, MapBakedByBakeScoresNearZero) {
+  // The suite's own baker on the same closed-form scene: texel centres at 256²
+  // (supersample 1), so evaluate must find only interpolation error.
+  if (!fs::exists(lm::test::tool_path("bake"))) GTEST_SKIP() << "bake is not built in " << LM_TOOLS_DIR;
+  const Files f = write_inputs();
+  const fs::path baked = f.dir / "baked.exr";
+  const auto b = run("bake", f.scene.string() + " -o " + baked.string() + " --resolution 256 --quiet");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto r = run("evaluate", f.scene.string() + " " + f.scene.string() + " " + baked.string() +
+                                     " --points 2000 --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  EXPECT_LT(doc["layouts"][0]["all"]["relative_rmse"].get<double>(), 1e-3) << r.out;
+}
+
 TEST(EvaluateCli, SameJsonAtOneAndTwoThreads) {
   const Files f = write_inputs();
   const std::string args = f.scene.string() + " " + f.scene.string() + " " + f.lightmap.string() +
