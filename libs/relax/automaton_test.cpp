@@ -122,5 +122,74 @@ TEST(Automaton, DensitySpreadNeverGrowsAndResidualFallsBelowEpsilon) {
   }
 }
 
+TEST(Automaton, VisitingOrderDoesNotMatter) {
+  // Tiles of 1, 3 and 32 cells visit the lattice in different orders (and
+  // spread differently over threads); a synchronous update gives the same bits.
+  const Gradient g = synthetic::shadow_edges(37, 29, true);
+  std::vector<Lattice> results;
+  for (int tile : {1, 3, 32}) {
+    Lattice L = fine_lattice(g, RelaxOptions{});
+    Automaton a(L, params(0.1, true), tile);
+    for (int s = 0; s < 60; ++s) a.step(true);
+    results.push_back(L);
+  }
+  for (std::size_t k = 1; k < results.size(); ++k) {
+    EXPECT_EQ(results[k].x, results[0].x);
+    EXPECT_EQ(results[k].y, results[0].y);
+    EXPECT_EQ(results[k].energy, results[0].energy);
+  }
+}
+
+TEST(Automaton, EveryStepKeepsEveryCellConvexUnderExtremeSprings) {
+  RelaxOptions o;
+  o.gain = 1000;
+  o.min_scale = 1e-6;
+  o.max_scale = 1e6;
+  for (const Gradient& g : {synthetic::uniform_channels(14, 14, [](int x, int y) { return (x + y) % 2 ? 1.0 : 0.0; }),
+                            synthetic::uniform_channels(14, 14, [](int x, int y) { return x == 6 && y == 7 ? 1.0 : 0.0; })}) {
+    Lattice L = fine_lattice(g, o);
+    Automaton a(L, params(0.125));
+    const double total = total_energy(L);
+    for (int s = 0; s < 400; ++s) {
+      a.step(true);
+      ASSERT_TRUE(all_cells_valid(L)) << "step " << s;
+      ASSERT_GE(min_energy(L), 0.0);
+      for (std::size_t n = 0; n < L.nodes(); ++n)
+        ASSERT_TRUE(L.x[n] >= L.x0 && L.x[n] <= L.x1 && L.y[n] >= L.y0 && L.y[n] <= L.y1);
+    }
+    EXPECT_NEAR(total_energy(L), total, 1e-9 * total);
+  }
+}
+
+TEST(Automaton, DirectionalEnergyMovesOnlyAlongItsOwnAxis) {
+  // One texel with energy only toward its east and west neighbours (G, A).
+  Gradient g = synthetic::uniform_channels(9, 7, [](int, int) { return 0.0; });
+  const std::size_t hot = 3 * 9 + 4;
+  g.east[hot] = g.west[hot] = 1.0f;
+  RelaxOptions o;
+  o.directional = true;
+  Lattice L = fine_lattice(g, o);
+  ASSERT_EQ(L.channels, 4);
+  Automaton a(L, params());
+  for (int s = 0; s < 50; ++s) a.step(true);
+  const std::size_t cells = L.cells();
+  double east_total = 0;
+  for (int j = 0; j < 7; ++j)
+    for (int i = 0; i < 9; ++i) {
+      const std::size_t c = L.cell(i, j);
+      EXPECT_EQ(L.energy[0 * cells + c], 0.0) << "north channel";
+      EXPECT_EQ(L.energy[2 * cells + c], 0.0) << "south channel";
+      if (j != 3) {
+        EXPECT_EQ(L.energy[1 * cells + c], 0.0) << "east energy left its row at " << i << "," << j;
+      }
+      east_total += L.energy[1 * cells + c];
+    }
+  EXPECT_GT(L.energy[1 * cells + L.cell(0, 3)], 0.0) << "it spread along the row";
+  EXPECT_NEAR(east_total, 1.0, 1e-12);
+  EXPECT_TRUE(all_cells_valid(L));
+  // Horizontal springs only: the hot cell widened, its height stayed.
+  EXPECT_GT(L.x[L.node(5, 3)] - L.x[L.node(4, 3)], 1.2);
+}
+
 }  // namespace
 }  // namespace lm::relax::detail
