@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <unordered_map>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/convex_hull_2.h>
@@ -62,7 +63,19 @@ struct Candidate {
   Footprint padded;       // raw grown by the padding; raw's (0, 0) is padded's (padding, padding)
   std::vector<int> row_texels;
   std::vector<int> row_longest_run;  // longest run of each raw row
+  std::uint64_t hash = 0;            // of the padded footprint: equal shapes, equal hashes
 };
+
+std::uint64_t footprint_hash(const Footprint& f) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto add = [&](std::uint64_t v) { h = (h ^ v) * 1099511628211ull; };
+  add(std::uint64_t(f.width)), add(std::uint64_t(f.height));
+  for (const auto& row : f.rows) {
+    add(row.size());
+    for (const auto& r : row) add(std::uint64_t(r[0]) << 32 | std::uint32_t(r[1]));
+  }
+  return h;
+}
 
 Candidate make_candidate(const ChartUV& c, double angle, double density, int padding) {
   Candidate k;
@@ -80,6 +93,7 @@ Candidate make_candidate(const ChartUV& c, double angle, double density, int pad
   const int h = int(std::floor(hi.y() - lo.y() + 2 * kMargin)) + 1;
   k.raw = conservative_footprint(c.tri, p, w, h);
   k.padded = dilate(k.raw, padding);
+  k.hash = footprint_hash(k.padded);
   for (const auto& row : k.raw.rows) {
     int n = 0;
     for (const auto& r : row) n += r[1] - r[0] + 1;
@@ -101,23 +115,19 @@ class Occupancy {
         free_(resolution, resolution),
         longest_free_(resolution, resolution) {}
 
-  // First spot (row order) where the candidate fits with its bottom row above `bottom_limit`.
-  bool find(const Candidate& k, int pad, int bottom_limit, int& X, int& Y) const {
-    const int w = k.raw.width, h = k.raw.height;
-    if (w > n_ || h > n_) return false;
-    for (int y = 0; y + h <= n_ && y + h < bottom_limit; ++y) {
-      if (!rows_have_room(k, y)) continue;
-      for (int x = 0; x + w <= n_;) {
-        const int next = collision(k, pad, x, y);
-        if (next < 0) {
-          X = x, Y = y;
-          return true;
-        }
-        x = std::max(next, x + 1);
-      }
+  // The first x at which the candidate fits in row y, or -1.
+  int first_fit_in_row(const Candidate& k, int pad, int y) const {
+    if (k.raw.width > n_ || y + k.raw.height > n_ || !rows_have_room(k, y)) return -1;
+    int hint = 0;
+    for (int x = 0; x + k.raw.width <= n_;) {
+      const int next = collision(k, pad, x, y, hint);
+      if (next < 0) return x;
+      x = std::max(next, x + 1);
     }
-    return false;
+    return -1;
   }
+
+  long long free_texels() const { return free_total_; }
 
   void mark(const Footprint& raw, int x, int y) {
     for (int r = 0; r < raw.height; ++r)
@@ -125,7 +135,7 @@ class Occupancy {
         for (int c = x + run[0]; c <= x + run[1]; ++c) {
           std::uint64_t& word = bits_[size_t(y + r) * words_ + c / 64];
           const std::uint64_t bit = std::uint64_t(1) << (c % 64);
-          if (!(word & bit)) --free_[y + r];
+          if (!(word & bit)) --free_[y + r], --free_total_;
           word |= bit;
         }
     for (int r = 0; r < raw.height; ++r) longest_free_[y + r] = longest_free_run(y + r);
@@ -162,10 +172,16 @@ class Occupancy {
 
   // Raw footprint at (x, y): -1 when its padded footprint meets no occupied
   // texel, else the least x that can clear the collision found.
-  int collision(const Candidate& k, int pad, int x, int y) const {
+  int collision(const Candidate& k, int pad, int x, int y, int& hint) const {
+    // The row that blocked the last spot most likely blocks this one too.
+    const int quick = row_collision(k, pad, x, y, hint);
+    if (quick >= 0) return quick;
     // Any row's bound is a valid one, so take the largest (the fewest spots tried).
     int next = -1;
-    for (int r = 0; r < k.padded.height; ++r) next = std::max(next, row_collision(k, pad, x, y, r));
+    for (int r = 0; r < k.padded.height; ++r) {
+      const int bound = row_collision(k, pad, x, y, r);
+      if (bound > next) next = bound, hint = r;
+    }
     return next;
   }
 
@@ -206,6 +222,7 @@ class Occupancy {
 
   int n_, words_;
   std::vector<std::uint64_t> bits_;
+  long long free_total_ = (long long)n_ * n_;
   std::vector<int> free_;          // free texels per row
   std::vector<int> longest_free_;  // longest run of free texels per row
 };
@@ -228,22 +245,42 @@ Attempt try_pack(const std::vector<ChartUV>& charts, const std::vector<std::vect
   tbb::parallel_for(size_t(0), charts.size(), [&](size_t i) {
     for (double angle : angles[i]) a.candidates[i].push_back(make_candidate(charts[i], angle, density, o.padding));
   });
-  long long texels = 0;
-  for (const auto& c : a.candidates) texels += c[0].raw.texels();
-  if (texels > (long long)o.resolution * o.resolution) return a;
+  std::vector<long long> texels(charts.size());
+  long long remaining = 0;
+  for (size_t i = 0; i < charts.size(); ++i) remaining += texels[i] = a.candidates[i][0].raw.texels();
   Occupancy atlas(o.resolution);
+  // Occupancy only grows, so a shape that did not fit above row y never will:
+  // identical footprints (repeated objects) start where the last one ended.
+  std::unordered_map<std::uint64_t, int> first_row;
   a.placement.resize(charts.size());
   for (int i : order) {
+    if (remaining > atlas.free_texels()) return a;
+    const auto& cands = a.candidates[i];
+    std::vector<int> start(cands.size());
+    int min_height = INT_MAX;
+    for (size_t k = 0; k < cands.size(); ++k) {
+      start[k] = first_row.count(cands[k].hash) ? first_row[cands[k].hash] : 0;
+      min_height = std::min(min_height, cands[k].raw.height);
+    }
+    // All orientations sweep the rows together; keep the one that reaches least far down.
     Placement best;
     int best_bottom = INT_MAX;
-    for (size_t k = 0; k < a.candidates[i].size(); ++k) {
-      int x = 0, y = 0;
-      const Candidate& cand = a.candidates[i][k];
-      if (!atlas.find(cand, o.padding, best_bottom, x, y)) continue;
-      if (y + cand.raw.height < best_bottom) best_bottom = y + cand.raw.height, best = {int(k), x, y};
-    }
+    std::vector<int> rejected_to = start;
+    for (int y = *std::min_element(start.begin(), start.end()); y + min_height <= o.resolution && y + min_height < best_bottom; ++y)
+      for (size_t k = 0; k < cands.size(); ++k) {
+        if (y < start[k] || rejected_to[k] < y || y + cands[k].raw.height >= best_bottom) continue;
+        const int x = atlas.first_fit_in_row(cands[k], o.padding, y);
+        if (x < 0) {
+          rejected_to[k] = y + 1;
+          continue;
+        }
+        best_bottom = y + cands[k].raw.height;
+        best = {int(k), x, y};
+      }
     if (best.candidate < 0) return a;
-    atlas.mark(a.candidates[i][best.candidate].raw, best.x, best.y);
+    for (size_t k = 0; k < cands.size(); ++k) first_row[cands[k].hash] = std::max(start[k], rejected_to[k]);
+    atlas.mark(cands[best.candidate].raw, best.x, best.y);
+    remaining -= texels[i];
     a.placement[i] = best;
   }
   a.fits = true;

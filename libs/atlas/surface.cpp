@@ -3,6 +3,8 @@
 #include <cstring>
 #include <map>
 
+#include <OpenMesh/Core/System/omstream.hh>
+
 namespace lm::atlas {
 namespace {
 
@@ -20,6 +22,12 @@ struct PointLess {
 };
 
 }  // namespace
+
+void silence_openmesh() {
+  ::omerr().disable();
+  ::omlog().disable();
+  ::omout().disable();
+}
 
 Surface build_surface(const scene::Mesh& mesh) {
   Surface s;
@@ -45,7 +53,10 @@ Surface build_surface(const scene::Mesh& mesh) {
     if (!fh.is_valid()) {
       ++s.non_manifold_faces;
       std::array<scene::TriMesh::VertexHandle, 3> own;
-      for (int k = 0; k < 3; ++k) own[k] = s.mesh.add_vertex(s.mesh.point(handle[c[k]]));
+      for (int k = 0; k < 3; ++k) {
+        const scene::TriMesh::Point p = s.mesh.point(handle[c[k]]);  // a copy: add_vertex may reallocate
+        own[k] = s.mesh.add_vertex(p);
+      }
       fh = s.mesh.add_face(own[0], own[1], own[2]);
     }
     // fv order starts at the face's halfedge; record which Mesh vertex sits at each corner.

@@ -26,6 +26,10 @@ struct Surface {
   int non_manifold_faces = 0;                  ///< added with their own vertices
 };
 
+/// OpenMesh reports refused faces on its own streams; libraries never print
+/// (STYLE.md §9). Call before building surfaces, outside parallel code.
+void silence_openmesh();
+
 /// Builds the surface of `mesh` (world space through to_world, CCW front).
 /// A triangle is degenerate when its area is below 1e-12 of its longest
 /// edge squared (a scale-free test, so units do not matter).

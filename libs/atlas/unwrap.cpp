@@ -25,6 +25,7 @@ std::vector<ChartUV> chart_and_map(const scene::Scene& scene, const UnwrapOption
   std::vector<int> receivers;
   for (size_t m = 0; m < scene.meshes.size(); ++m)
     if (scene.is_receiver(scene.meshes[m]) && scene.meshes[m].triangle_count() > 0) receivers.push_back(int(m));
+  silence_openmesh();
   std::vector<Surface> surfaces(receivers.size());
   std::vector<std::vector<std::vector<int>>> grown(receivers.size());
   tbb::parallel_for(size_t(0), receivers.size(), [&](size_t i) {

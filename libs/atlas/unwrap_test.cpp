@@ -1,0 +1,204 @@
+#include "atlas/unwrap.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "atlas/test_layout.h"
+#include "core/error.h"
+#include "scene/scene_io.h"
+
+namespace lm::atlas {
+namespace {
+
+namespace fs = std::filesystem;
+
+UnwrapOptions at(int resolution) {
+  UnwrapOptions o;
+  o.pack.resolution = resolution;
+  return o;
+}
+
+void expect_valid(const scene::Scene& out, const std::string& what) {
+  const check::CheckReport report = test::check_scene(out);
+  EXPECT_TRUE(report.is_valid()) << what << ": " << report.describe();
+  for (const scene::Mesh& m : out.meshes) {
+    if (out.is_receiver(m))
+      EXPECT_TRUE(m.has_lightmap_uvs()) << what << ": " << m.name;
+    else
+      EXPECT_EQ(m.UV1.rows(), 0) << what << ": emitter " << m.name << " has lightmap UVs";
+  }
+}
+
+// A unit cube, 4 vertices per face (as glTF splits them at normal seams), with UV0 and a colour.
+scene::Mesh cube(double size) {
+  scene::Mesh m;
+  m.name = "cube";
+  const int faces[6][4][3] = {{{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}}, {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},
+                              {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1}}, {{0, 1, 0}, {0, 1, 1}, {1, 1, 1}, {1, 1, 0}},
+                              {{0, 0, 0}, {0, 0, 1}, {0, 1, 1}, {0, 1, 0}}, {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}}};
+  m.V.resize(24, 3);
+  m.UV0.resize(24, 2);
+  m.F.resize(12, 3);
+  Eigen::MatrixXd colour(24, 4);
+  for (int f = 0; f < 6; ++f) {
+    for (int k = 0; k < 4; ++k) {
+      m.V.row(4 * f + k) << size * faces[f][k][0], size * faces[f][k][1], size * faces[f][k][2];
+      m.UV0.row(4 * f + k) << (k == 1 || k == 2), (k >= 2);
+      colour.row(4 * f + k) << f, k, 0.5, 1;
+    }
+    m.F.row(2 * f) << 4 * f, 4 * f + 1, 4 * f + 2;
+    m.F.row(2 * f + 1) << 4 * f, 4 * f + 2, 4 * f + 3;
+  }
+  m.other_attributes["COLOR_0"] = colour;
+  return m;
+}
+
+TEST(Unwrap, ProjectScenesGetValidLayouts) {
+  const fs::path dir = fs::path(LM_SOURCE_DIR) / "scenes";
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".gltf") continue;
+    const scene::Scene in = scene::read_scene(entry.path().string());
+    const UnwrapResult out = unwrap(in, at(512));
+    expect_valid(out.scene, entry.path().filename().string());
+    EXPECT_EQ(out.scene.atlas.resolution, 512);
+    EXPECT_EQ(out.scene.atlas.padding, 2);
+    ++count;
+  }
+  if (count == 0) GTEST_SKIP() << "no scenes in " << dir;
+}
+
+TEST(Unwrap, SharedMeshesGetValidLayouts) {
+  const fs::path dir = LM_SHARED_MESHES;
+  if (!fs::exists(dir)) GTEST_SKIP() << "shared meshes not found at " << dir;
+  for (const char* name : {"suzanne", "beetle", "teapot", "spot", "fandisk", "cow"}) {
+    const fs::path path = dir / (std::string(name) + ".obj");
+    if (!fs::exists(path)) continue;
+    const UnwrapResult out = unwrap(scene::read_scene(path.string()), at(256));
+    expect_valid(out.scene, name);
+    EXPECT_GT(out.report.coverage, 0.4) << name;  // 256² is small: padding costs a lot
+    EXPECT_LT(out.report.l2_stretch, 1.02) << name;
+  }
+}
+
+TEST(Unwrap, UnitsDoNotMatter) {
+  const fs::path path = fs::path(LM_SHARED_MESHES) / "fandisk.obj";
+  if (!fs::exists(path)) GTEST_SKIP() << "shared mesh not found: " << path;
+  const scene::Scene metres = scene::read_scene(path.string());
+  const UnwrapResult a = unwrap(metres, at(256));
+  for (double scale : {10.0, 0.1}) {
+    scene::Scene scaled = metres;
+    for (auto& m : scaled.meshes) m.V *= scale;
+    const UnwrapResult b = unwrap(scaled, at(256));
+    EXPECT_EQ(b.report.charts, a.report.charts) << scale;
+    EXPECT_NEAR(b.report.texels_per_unit * scale, a.report.texels_per_unit, 1e-6 * a.report.texels_per_unit);
+    // The same layout: a texel-level difference would move coverage by far more than this.
+    EXPECT_NEAR(b.report.coverage, a.report.coverage, 1e-4) << scale;
+  }
+}
+
+TEST(Unwrap, SameOutputAtAnyThreadCount) {
+  scene::Scene in;
+  in.meshes = {cube(1.0), cube(3.0)};
+  in.meshes[1].to_world.translate(Eigen::Vector3d(5, 0, 0));
+  UnwrapResult one, two;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = unwrap(in, at(128));
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    two = unwrap(in, at(128));
+  }
+  for (size_t m = 0; m < in.meshes.size(); ++m) {
+    EXPECT_EQ(one.scene.meshes[m].UV1, two.scene.meshes[m].UV1);
+    EXPECT_EQ(one.scene.meshes[m].F, two.scene.meshes[m].F);
+  }
+}
+
+TEST(Unwrap, EmittersGetNoLightmapUvs) {
+  scene::Scene in;
+  in.materials.resize(2);
+  in.materials[1].emission = {5, 5, 5};
+  in.meshes = {cube(1.0), cube(0.2)};
+  in.meshes[1].material = 1;
+  in.meshes[1].UV1 = in.meshes[1].UV0;  // stale lightmap UVs are dropped too
+  const UnwrapResult out = unwrap(in, at(64));
+  expect_valid(out.scene, "cube and emitter");
+  EXPECT_EQ(out.scene.meshes[1].UV1.rows(), 0);
+  EXPECT_EQ(out.report.receiver_triangles, 12);
+}
+
+TEST(Unwrap, SeamSplitsCopyEveryAttribute) {
+  scene::Scene in;
+  in.meshes = {cube(2.0)};
+  const UnwrapResult out = unwrap(in, at(64));
+  const scene::Mesh &a = in.meshes[0], &b = out.scene.meshes[0];
+  ASSERT_EQ(b.F.rows(), a.F.rows());
+  EXPECT_EQ(out.report.charts, 6);  // one per side: the 90° creases are seams
+  for (Eigen::Index f = 0; f < a.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(b.V.row(b.F(f, k)), a.V.row(a.F(f, k)));
+      EXPECT_EQ(b.UV0.row(b.F(f, k)), a.UV0.row(a.F(f, k)));
+      EXPECT_EQ(b.other_attributes.at("COLOR_0").row(b.F(f, k)), a.other_attributes.at("COLOR_0").row(a.F(f, k)));
+    }
+}
+
+TEST(Unwrap, NonManifoldAndDegenerateTrianglesNeverCrash) {
+  scene::Mesh m;
+  m.name = "fin";
+  // Three triangles on edge 0-1 (non-manifold), a bowtie at vertex 0, one zero-area triangle.
+  m.V.resize(8, 3);
+  m.V << 0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -1, 0, 0.5, 0, 1, -1, 0.5, 0.2, -1, -0.5, 0.2, 2, 0, 0;
+  m.F.resize(6, 3);
+  m.F << 0, 1, 2, 1, 0, 3, 0, 1, 4, 0, 5, 6, 0, 6, 5, 0, 1, 7;
+  scene::Scene in;
+  in.meshes = {m};
+  const UnwrapResult out = unwrap(in, at(64));
+  EXPECT_EQ(out.report.degenerate_triangles, 1);
+  EXPECT_GE(out.report.non_manifold_faces, 1);
+  EXPECT_EQ(out.scene.meshes[0].F.rows(), 5);  // the zero-area triangle is left out
+  expect_valid(out.scene, "non-manifold");
+}
+
+TEST(Unwrap, KeepUvRepacksAuthoredChartsWithoutReshaping) {
+  scene::Scene in;
+  in.meshes = {cube(1.0)};  // UV0: all six sides on the same unit square (overlapping)
+  UnwrapOptions o = at(64);
+  o.keep_uv = true;
+  const UnwrapResult out = unwrap(in, o);
+  EXPECT_EQ(out.report.charts, 6);
+  expect_valid(out.scene, "keep-uv");
+  // Each side keeps its square: its UV1 edges are its UV0 edges rotated and scaled alike.
+  const scene::Mesh& b = out.scene.meshes[0];
+  for (Eigen::Index f = 0; f < b.F.rows(); ++f) {
+    const Eigen::Vector2d e1 = b.UV1.row(b.F(f, 1)) - b.UV1.row(b.F(f, 0));
+    const Eigen::Vector2d e2 = b.UV1.row(b.F(f, 2)) - b.UV1.row(b.F(f, 0));
+    EXPECT_NEAR(e1.dot(e2) / (e1.norm() * e2.norm()), std::sqrt(0.5), 1e-9);
+    EXPECT_NEAR(e2.norm() / e1.norm(), f % 2 ? std::sqrt(0.5) : std::sqrt(2.0), 1e-9);
+  }
+}
+
+TEST(Unwrap, NothingToUnwrapIsAnError) {
+  scene::Scene in;
+  EXPECT_THROW(unwrap(in, at(64)), Error);
+  in.materials.resize(1);
+  in.materials[0].emission = {1, 1, 1};
+  in.meshes = {cube(1.0)};
+  in.meshes[0].material = 0;
+  EXPECT_THROW(unwrap(in, at(64)), Error);
+}
+
+TEST(Unwrap, ResolutionTooSmallIsAnError) {
+  scene::Scene in;
+  for (int i = 0; i < 10; ++i) {
+    in.meshes.push_back(cube(1.0));
+    in.meshes.back().to_world.translate(Eigen::Vector3d(2.0 * i, 0, 0));
+  }
+  EXPECT_THROW(unwrap(in, at(8)), Error);  // 60 charts, each 1 texel + 2 of padding, in 8×8
+}
+
+}  // namespace
+}  // namespace lm::atlas
