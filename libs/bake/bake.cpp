@@ -1,6 +1,7 @@
 #include "bake/bake.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -196,7 +197,8 @@ void check_options(const BakeOptions& o, const std::string& path) {
   if (o.validity_rays < 0 || o.validity_rays > 64) throw Error(path, "validity rays must be in [0, 64]");
 }
 
-BakeResult bake(const BakeScene& scene, const BakeOptions& options, const std::string& path) {
+BakeResult bake(const BakeScene& scene, const BakeOptions& options, const std::string& path,
+                const std::function<void(double)>& progress) {
   check_options(options, path);
   const auto start = std::chrono::steady_clock::now();
   const int W = options.resolution, H = options.resolution;
@@ -207,10 +209,13 @@ BakeResult bake(const BakeScene& scene, const BakeOptions& options, const std::s
   const int tiles_x = (W + options.tile_size - 1) / options.tile_size;
   const int tiles_y = (H + options.tile_size - 1) / options.tile_size;
   std::vector<BakeStats> tile_stats(std::size_t(tiles_x) * std::size_t(tiles_y));
+  std::atomic<int> done{0};  // only for progress: never decides a value
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& r) {
     for (int t = r.begin(); t != r.end(); ++t) {
       bake_tile(scene, cover, options, t % tiles_x, t / tiles_x, result.lightmap, invalid,
                 tile_stats[std::size_t(t)]);
+      const int finished = ++done;
+      if (progress) progress(double(finished) / (tiles_x * tiles_y));
     }
   });
   for (const BakeStats& s : tile_stats) result.stats.add(s);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -71,7 +72,10 @@ struct BakeScene {
 BakeScene prepare(const lm::scene::Scene& scene, const std::string& path);
 
 /// Bakes the asked effect; throws lm::Error(`path`, ...) for options out of range.
-BakeResult bake(const BakeScene& scene, const BakeOptions& options, const std::string& path);
+/// `progress`, when set, is called with the finished fraction of tiles from
+/// worker threads (it must be thread-safe, like lm::cli::Progress::update).
+BakeResult bake(const BakeScene& scene, const BakeOptions& options, const std::string& path,
+                const std::function<void(double)>& progress = {});
 
 /// The option checks of bake(), for tools to fail before any work.
 void check_options(const BakeOptions& options, const std::string& path);

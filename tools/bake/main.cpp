@@ -1,6 +1,8 @@
 // bake: lightmap irradiance (lux) of a glTF scene with lightmap UVs —
 // direct light with hard and soft shadows, ambient occlusion or indirect
 // bounces — as an EXR with R, G, B and the coverage in A (CONVENTIONS.md).
+#include <unistd.h>
+
 #include <cstdio>
 #include <string>
 
@@ -76,9 +78,13 @@ void run_bake(Args& args) {
     lm::cli::warn(args.input + ": the scene has no lights (no KHR_lights_punctual light, no emissive "
                   "material); the lightmap is black");
   }
-  const lm::bake::BakeResult result = lm::bake::bake(prepared, options, args.input);
+  lm::bake::BakeResult result;
+  {
+    lm::cli::Progress progress("bake");
+    result = lm::bake::bake(prepared, options, args.input, [&progress](double f) { progress.update(f); });
+  }
   lm::exr::write_exr(args.output, result.lightmap, attributes(args, options, result.stats));
-  if (!lm::cli::common_options().quiet) {
+  if (!lm::cli::common_options().quiet && ::isatty(STDERR_FILENO)) {  // a summary, like progress
     std::fprintf(stderr, "bake: %s %dx%d, %llu texels, %llu rays in %.2f s (%.1f Mrays/s)\n",
                  effect_name(options.effect), options.resolution, options.resolution,
                  static_cast<unsigned long long>(result.stats.texels_covered),

@@ -245,7 +245,9 @@ void bare_args(benchmark::internal::Benchmark* b) {
 
 }  // namespace
 
-BENCHMARK(BM_Bake)->Apply(bake_args)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
-BENCHMARK(BM_Bare)->Apply(bare_args)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+// Process CPU time as well as wall time: on a shared machine, rays per CPU
+// second compares baker and bare loop more fairly than wall time alone.
+BENCHMARK(BM_Bake)->Apply(bake_args)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->MinTime(1.0);
+BENCHMARK(BM_Bare)->Apply(bare_args)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->MinTime(1.0);
 BENCHMARK(BM_EarlyExit)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK_MAIN();

@@ -26,16 +26,16 @@ def run(build):
 def parse(data):
     rows = {}
     for b in data["benchmarks"]:
-        name = b["name"].split("/")
-        rows[tuple(name[:-2] if name[-1] == "real_time" else name)] = b
+        parts = b["name"].split("/")
+        rows[tuple(p for p in parts if ":" not in p and p not in ("real_time", "process_time"))] = b
     return rows
 
 
 def tables(data):
     rows = parse(data)
     scene = {"0": "hard (point light)", "1": "soft (area light)"}
-    lines = ["| scene | res | threads | time (ms) | rays | Mrays/s | bare 1-ray Mrays/s | bare stream Mrays/s | baker / best bare |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| scene | res | threads | wall (ms) | CPU (ms) | rays | Mrays/s wall | Mrays/CPU-s | bare 1-ray Mrays/CPU-s | bare stream Mrays/CPU-s | baker / best bare (CPU) | (wall) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     speedups = []
     for s in ("0", "1"):
         for res in ("512", "1024"):
@@ -45,15 +45,23 @@ def tables(data):
                 if not b:
                     continue
                 bare = [rows.get(("BM_Bare", s, res, "2", m)) for m in ("0", "1")]
-                bare_rate = [x["rays_per_s"] / 1e6 if x else float("nan") for x in bare]
-                rate = b["rays_per_s"] / 1e6
-                ratio = rate / max(bare_rate) if th == "2" else float("nan")
-                lines.append(f"| {scene[s]} | {res}² | {th} | {b['real_time']:.0f} | {b['rays']:.3g} | {rate:.2f} | "
-                             + (f"{bare_rate[0]:.2f} | {bare_rate[1]:.2f} | {ratio:.0%} |" if th == "2" else "| | |"))
+                cpu_rate = lambda x: x["rays"] / x["cpu_time"] / 1e3 if x else float("nan")
+                wall_rate = lambda x: x["rays"] / x["real_time"] / 1e3 if x else float("nan")
+                bare_cpu = [cpu_rate(x) for x in bare]
+                rate, rate_cpu = wall_rate(b), cpu_rate(b)
+                cells = f"| {scene[s]} | {res}² | {th} | {b['real_time']:.0f} | {b['cpu_time']:.0f} | {b['rays']:.3g} | {rate:.2f} | {rate_cpu:.2f} | "
+                if th == "2":
+                    wall_ratio = rate / max(wall_rate(x) for x in bare)
+                    cells += f"{bare_cpu[0]:.2f} | {bare_cpu[1]:.2f} | {rate_cpu / max(bare_cpu):.0%} | {wall_ratio:.0%} |"
+                else:
+                    cells += "| | | |"
+                lines.append(cells)
             t2 = rows.get(("BM_Bake", s, res, "2"))
             if t1 and t2:
-                speedups.append(f"| {scene[s]} | {res}² | {t1['real_time'] / t2['real_time']:.2f}× |")
-    lines += ["", "| scene | res | 1 → 2 threads speed-up |", "|---|---|---|"] + speedups
+                speedups.append(f"| {scene[s]} | {res}² | {t1['real_time'] / t2['real_time']:.2f}× | "
+                                f"{t1['cpu_time'] / t2['cpu_time']:.2f} |")
+    lines += ["", "| scene | res | 1 → 2 threads wall speed-up | CPU(1) / CPU(2) (1 = no threading overhead) |",
+              "|---|---|---|---|"] + speedups
     lines += ["", "| early exit | time (ms) | rays | penumbra points | RMS error / peak vs 1024 spp |", "|---|---|---|---|---|"]
     for arg, label in (("1", "on (8 first samples)"), ("0", "off")):
         b = rows.get(("BM_EarlyExit", arg))
