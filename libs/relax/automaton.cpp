@@ -70,11 +70,23 @@ double Automaton::displace(const std::vector<double>& dx, const std::vector<doub
       }
     });
     if (std::all_of(row_ok.begin(), row_ok.end(), [](std::uint8_t v) { return v != 0; })) {
+      // Tiles the displacement moved by more than a quarter of the
+      // tolerance become active; the others stay as they were.
+      for (std::size_t t = 0; t < active_.size(); ++t) {
+        const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
+        const int i_end = ti == tw_ - 1 ? W + 1 : (ti + 1) * tile_, j_end = tj == th_ - 1 ? H + 1 : (tj + 1) * tile_;
+        double move = 0.0;
+        for (int j = tj * tile_; j < j_end; ++j)
+          for (int i = ti * tile_; i < i_end; ++i) {
+            const std::size_t n = L.node(i, j);
+            move = std::max({move, std::abs(nx_[n] - L.x[n]), std::abs(ny_[n] - L.y[n])});
+          }
+        if (move > 0.25 * p_.tolerance) active_[t] = 1;
+      }
       L.x = nx_;
       L.y = ny_;
       L.area = na_;
       L.safe = ns_;
-      std::fill(active_.begin(), active_.end(), 1);
       return s;
     }
   }

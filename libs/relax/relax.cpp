@@ -23,7 +23,7 @@ constexpr int kFullEvery = 16;
 // The multi-resolution schedule coarsens until the lattice is this small.
 constexpr int kCoarsest = 8;
 // Automaton steps after each coarse-grid correction.
-constexpr int kCycleSteps = 4;
+constexpr int kCycleSteps = 2;
 
 void check_options(const RelaxOptions& o) {
   auto fail = [](const std::string& what) { throw Error("relax: " + what); };
