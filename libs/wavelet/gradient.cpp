@@ -278,32 +278,55 @@ Gradient gradient(const Image& lightmap, const GradientOptions& options) {
   return result;
 }
 
+namespace {
+
+std::uint32_t float_bits(float v) {
+  std::uint32_t u;
+  std::memcpy(&u, &v, sizeof u);
+  return u;
+}
+
+// Histogram of the positive values' bits: of the top 16 bits (top < 0), or of
+// the low 16 bits of those whose top 16 bits equal `top`. Per-thread counts are
+// summed at the end; integer sums do not depend on the order.
+std::vector<std::uint64_t> bit_histogram(const std::vector<const std::vector<float>*>& values, long top) {
+  using Histogram = std::vector<std::uint64_t>;
+  tbb::enumerable_thread_specific<Histogram> partial([] { return Histogram(1 << 16, 0); });
+  for (const std::vector<float>* channel : values)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, channel->size(), 1 << 16),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        Histogram& h = partial.local();
+                        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                          const float v = (*channel)[i];
+                          if (!(v > 0.0f)) continue;
+                          const std::uint32_t u = float_bits(v);
+                          if (top < 0)
+                            ++h[u >> 16];
+                          else if (long(u >> 16) == top)
+                            ++h[u & 0xffffu];
+                        }
+                      });
+  Histogram total(1 << 16, 0);
+  for (const Histogram& h : partial)
+    for (std::size_t b = 0; b < total.size(); ++b) total[b] += h[b];
+  return total;
+}
+
+}  // namespace
+
 float percentile_of_positive(const std::vector<const std::vector<float>*>& values, double percentile) {
   // Positive floats order like their bit patterns: a two-pass radix select on
-  // the high then the low 16 bits finds the exact rank in O(n) and 512 KB.
-  auto bits = [](float v) {
-    std::uint32_t u;
-    std::memcpy(&u, &v, sizeof u);
-    return u;
-  };
-  std::vector<std::uint64_t> high(1 << 16, 0);
+  // the high then the low 16 bits finds the exact rank in O(n), without a copy.
+  const std::vector<std::uint64_t> high = bit_histogram(values, -1);
   std::uint64_t positive = 0;
-  for (const std::vector<float>* channel : values)
-    for (float v : *channel)
-      if (v > 0.0f) {
-        ++high[bits(v) >> 16];
-        ++positive;
-      }
+  for (std::uint64_t count : high) positive += count;
   if (positive == 0) return 0.0f;
   const double p = std::clamp(percentile, 0.0, 100.0) / 100.0;
   std::uint64_t rank = std::uint64_t(std::ceil(p * double(positive)));
   rank = std::clamp<std::uint64_t>(rank, 1, positive) - 1;  // zero-based
   std::uint32_t top = 0;
   while (rank >= high[top]) rank -= high[top++];
-  std::vector<std::uint64_t> low(1 << 16, 0);
-  for (const std::vector<float>* channel : values)
-    for (float v : *channel)
-      if (v > 0.0f && (bits(v) >> 16) == top) ++low[bits(v) & 0xffffu];
+  const std::vector<std::uint64_t> low = bit_histogram(values, long(top));
   std::uint32_t bottom = 0;
   while (rank >= low[bottom]) rank -= low[bottom++];
   const std::uint32_t u = (top << 16) | bottom;

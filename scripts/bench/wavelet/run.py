@@ -28,12 +28,13 @@ def make_image(side):
 
 
 def time_pywt(image, wavelet, mode, repeats):
-    best = float("inf")
+    """Best wall and CPU time (PyWavelets runs on one thread) of pywt.dwt2."""
+    wall, cpu = float("inf"), float("inf")
     for _ in range(repeats):
-        start = time.perf_counter()
+        w, c = time.perf_counter(), time.process_time()
         pywt.dwt2(image, wavelet, mode=mode)
-        best = min(best, time.perf_counter() - start)
-    return best
+        wall, cpu = min(wall, time.perf_counter() - w), min(cpu, time.process_time() - c)
+    return wall, cpu
 
 
 def main():
@@ -44,6 +45,7 @@ def main():
     args = parser.parse_args()
     bin_dir = os.path.join(args.build_dir, "bin")
     image = make_image(args.side)
+    load_before = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "image.f32")
         image.tofile(path)
@@ -56,34 +58,59 @@ def main():
         for b in json.loads(out)["benchmarks"]:
             if b.get("aggregate_name") != "median":
                 continue
-            ours[(b["name"].split("/")[0].split("_", 1)[1], b["label"])] = b["real_time"] / 1000.0  # s
+            key = (b["name"].split("/")[0].split("_", 1)[1], b["label"])
+            ours[key] = b["real_time"] / 1000.0  # s
+            ours[key + ("cpu",)] = b["cpu_time"] / 1000.0  # CPU of the benchmark thread
         memory = []
         for what in ["bands-periodization", "bands-symmetric", "gradient"]:
             lines = subprocess.run([os.path.join(bin_dir, "wavelet_memory"), what], env=env, check=True,
                                    capture_output=True, text=True).stdout.splitlines()
             memory.append(json.loads(lines[-1]))
-    print("## dwt2, %d² float32, one level (median of %d; PyWavelets: best of %d)\n" % (args.side, args.repeats, args.repeats))
-    print("| filter | mode | pywt.dwt2 (s) | ours 1 thread (s) | pywt / ours | ours 2 threads (s) | 2-thread speed-up |")
-    print("|---|---|---|---|---|---|---|")
+        # The whole tool: EXR read, gradient, EXR write (peak RSS by GNU time).
+        exr = os.path.join(tmp, "lightmap.exr")
+        subprocess.run([os.path.join(bin_dir, "wavelet_memory"), "write-exr", exr], env=env, check=True)
+        tool = {}
+        for label, extra in [("gradient (-o)", ["-o", os.path.join(tmp, "grad.exr")]),
+                             ("bands (--bands)", ["--bands", os.path.join(tmp, "bands.exr")])]:
+            err = subprocess.run(["/usr/bin/time", "-v", os.path.join(bin_dir, "wavelet"), exr, "-q"] + extra,
+                                 check=True, capture_output=True, text=True).stderr
+            for line in err.splitlines():
+                if "Maximum resident set size" in line:
+                    tool[label] = int(line.split(":")[1]) / 1024.0
+    rows = []
     for name, pyname in FILTERS:
         for mode in MODES:
-            p = time_pywt(image, pyname, mode, args.repeats)
-            one = ours[("Dwt2", "%s/%s/threads:1" % (name, mode))]
-            two = ours[("Dwt2", "%s/%s/threads:2" % (name, mode))]
-            print("| %s (%s) | %s | %.3f | %.3f | %.1f× | %.3f | %.2f× |" % (name, pyname, mode, p, one, p / one, two, one / two))
+            rows.append((name, pyname, mode) + time_pywt(image, pyname, mode, args.repeats))
+    print("Load average (1 min) %.1f before, %.1f after, on %d cores.\n" % (load_before, os.getloadavg()[0], os.cpu_count()))
+    print("## dwt2, %d² float32, one level (ours: median of %d; PyWavelets: best of %d)\n" % (args.side, args.repeats, args.repeats))
+    print("Wall time, and in brackets CPU time of the computing thread (what contention does not inflate).\n")
+    print("| filter | mode | pywt.dwt2 (s) | ours 1 thread (s) | pywt / ours | ours 2 threads (s) | 2-thread speed-up |")
+    print("|---|---|---|---|---|---|---|")
+    for name, pyname, mode, p, pc in rows:
+        key1, key2 = ("Dwt2", "%s/%s/threads:1" % (name, mode)), ("Dwt2", "%s/%s/threads:2" % (name, mode))
+        one, one_cpu, two = ours[key1], ours[key1 + ("cpu",)], ours[key2]
+        print("| %s (%s) | %s | %.3f (%.3f) | %.3f (%.3f) | %.1f× (%.1f×) | %.3f | %.2f× |" %
+              (name, pyname, mode, p, pc, one, one_cpu, p / one, pc / one_cpu, two, one / two))
     print("\n## gradient (--relative, symmetric), %d² lightmap\n" % args.side)
     print("| filter | 1 thread (s) | 2 threads (s) | speed-up |")
     print("|---|---|---|---|")
     for name, _ in FILTERS:
-        one = ours[("Gradient", "%s/threads:1" % name)]
-        two = ours[("Gradient", "%s/threads:2" % name)]
-        print("| %s | %.3f | %.3f | %.2f× |" % (name, one, two, one / two))
+        key = ("Gradient", "%s/threads:1" % name)
+        one, two = ours[key], ours[("Gradient", "%s/threads:2" % name)]
+        print("| %s | %.3f (%.3f) | %.3f | %.2f× |" % (name, one, ours[key + ("cpu",)], two, one / two))
     print("\n## peak memory of D4 (MiB)\n")
     print("| job | input | output | input + output | added by the transform | peak RSS |")
     print("|---|---|---|---|---|---|")
     for m in memory:
         print("| %s | %.0f | %.0f | %.0f | %.0f | %.0f |" % (m["what"], m["input_mib"], m["output_mib"],
                                                              m["input_mib"] + m["output_mib"], m["added_mib"], m["peak_mib"]))
+    side_mib = args.side * args.side * 4 / 2 ** 20
+    print("\nThe tool (`wavelet LM.exr`, RGBA float input of %.0f MiB; gradient output %.0f MiB, bands %.0f MiB):\n"
+          % (4 * side_mib, 5 * side_mib, 3 * side_mib))
+    print("| run | peak RSS (MiB) |")
+    print("|---|---|")
+    for label, mib in tool.items():
+        print("| %s | %.0f |" % (label, mib))
 
 
 if __name__ == "__main__":

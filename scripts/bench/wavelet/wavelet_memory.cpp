@@ -1,11 +1,13 @@
 // Peak resident memory of one D4 transform of the benchmark image, against
 // the size of the image plus the output (scripts/bench/wavelet/run.py).
 // Usage: wavelet_memory bands-periodization|bands-symmetric|gradient
+//        wavelet_memory write-exr PATH   (the benchmark lightmap as an EXR, for the tool)
 #include <cstdio>
 #include <fstream>
 #include <string>
 
 #include "bench_image.h"
+#include "exr/exr_io.h"
 #include "wavelet/dwt2.h"
 #include "wavelet/gradient.h"
 
@@ -30,6 +32,10 @@ int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "bands-periodization";
   constexpr double kMiB = 1024.0 * 1024.0;
   double input = 0.0, output = 0.0, before = 0.0, peak = 0.0;
+  if (what == "write-exr" && argc > 2) {
+    lm::exr::write_exr(argv[2], bench::bench_lightmap(bench::bench_plane()));
+    return 0;
+  }
   if (what == "gradient") {
     lm::Image lightmap;
     {
