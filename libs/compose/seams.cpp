@@ -6,6 +6,8 @@
 #include <numeric>
 #include <tuple>
 
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCore>
 #include <nanoflann.hpp>
 
 #include "core/bilinear.h"
@@ -192,42 +194,42 @@ SeamBlend blend_seams(const Image& lightmap, const std::vector<SeamEdge>& seams,
   const std::vector<float>& alpha = lightmap.channel("A").texels;
   const int a = lightmap.channel_index("A");
 
-  // The unknowns: every texel of a footprint, each with the samples (and weights) it appears in.
+  // The unknowns: every texel of a footprint.
   std::vector<std::size_t> texels;
   for (const Sample& s : samples) texels.insert(texels.end(), s.texel.begin(), s.texel.begin() + s.count);
   std::sort(texels.begin(), texels.end());
   texels.erase(std::unique(texels.begin(), texels.end()), texels.end());
-  std::vector<std::vector<std::pair<std::size_t, double>>> uses(texels.size());
+  result.report = {seams.size(), samples.size(), texels.size(), 0.0, 0.0};
+  if (samples.empty()) return result;
+
+  // C: one row per sample, bilerp_a − bilerp_b over the unknowns. Normal equations of
+  // |C (x0 + d)|² + Σ λ_i d_i²:  (CᵀC + Λ) d = −Cᵀ C x0.
+  std::vector<Eigen::Triplet<double>> entries;
   for (std::size_t s = 0; s < samples.size(); ++s)
     for (int k = 0; k < samples[s].count; ++k) {
       const auto it = std::lower_bound(texels.begin(), texels.end(), samples[s].texel[std::size_t(k)]);
-      uses[std::size_t(it - texels.begin())].emplace_back(s, samples[s].weight[std::size_t(k)]);
+      entries.emplace_back(int(s), int(it - texels.begin()), samples[s].weight[std::size_t(k)]);
     }
-  result.report = {seams.size(), samples.size(), texels.size(), 0.0, 0.0};
+  Eigen::SparseMatrix<double> C(Eigen::Index(samples.size()), Eigen::Index(texels.size()));
+  C.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SparseMatrix<double> normal = C.transpose() * C;
+  for (std::size_t i = 0; i < texels.size(); ++i)
+    normal.coeffRef(Eigen::Index(i), Eigen::Index(i)) +=
+        alpha[texels[i]] > 0.0f ? options.chart_weight : options.gutter_weight;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> solver;
+  solver.setMaxIterations(options.iterations);
+  solver.setTolerance(options.tolerance);
+  solver.compute(normal);
 
-  std::vector<double> r(samples.size());
   for (std::size_t c = 0; c < lightmap.channels.size(); ++c) {
     if (int(c) == a) continue;
     std::vector<float>& x = result.image.channels[c].texels;
-    const std::vector<float>& x0 = lightmap.channels[c].texels;
-    for (std::size_t s = 0; s < samples.size(); ++s) {
-      r[s] = residual(samples[s], x);
-      result.report.mismatch_before = std::max(result.report.mismatch_before, std::abs(r[s]));
-    }
-    for (int sweep = 0; sweep < options.iterations; ++sweep)
-      for (std::size_t i = 0; i < texels.size(); ++i) {
-        // Zero of the energy's derivative in x_i, the other texels held: one Gauss–Seidel step.
-        const std::size_t t = texels[i];
-        const double lambda = alpha[t] > 0.0f ? options.chart_weight : options.gutter_weight;
-        double numerator = lambda * x0[t], denominator = lambda;
-        for (const auto& [s, w] : uses[i]) {
-          numerator -= w * (r[s] - w * x[t]);
-          denominator += w * w;
-        }
-        const float updated = float(numerator / denominator);
-        for (const auto& [s, w] : uses[i]) r[s] += w * (double(updated) - x[t]);
-        x[t] = updated;
-      }
+    Eigen::VectorXd x0(Eigen::Index(texels.size()));
+    for (std::size_t i = 0; i < texels.size(); ++i) x0[Eigen::Index(i)] = x[texels[i]];
+    const Eigen::VectorXd r0 = C * x0;
+    result.report.mismatch_before = std::max(result.report.mismatch_before, r0.cwiseAbs().maxCoeff());
+    const Eigen::VectorXd change = solver.solve(-(C.transpose() * r0));
+    for (std::size_t i = 0; i < texels.size(); ++i) x[texels[i]] = float(x0[Eigen::Index(i)] + change[Eigen::Index(i)]);
     for (const Sample& s : samples)
       result.report.mismatch_after = std::max(result.report.mismatch_after, std::abs(residual(s, x)));
   }

@@ -8,12 +8,13 @@
 // find_seams welds the receivers' vertices by world position (a nanoflann
 // k-d tree) and pairs the triangle edges that join the same welded points
 // but carry different lightmap UVs. blend_seams walks every pair in steps
-// of at most half a texel and makes the two bilinear lookups agree: it
+// of at most a quarter texel and makes the two bilinear lookups agree: it
 // minimises  Σ_s (bilerp_a(s) − bilerp_b(s))² + Σ_i λ_i (x_i − x⁰_i)²  over
-// the texels x_i of the lookups' footprints by Gauss–Seidel sweeps, with a
-// small λ in the gutter (free texels) and a larger one in the charts, so
-// the fix lands in the gutter where it can (Sylvan, "Removing UV seams",
-// 2016, the same least squares as production bakers).
+// the texels x_i of the lookups' footprints (Sylvan, "Removing UV seams",
+// 2016, the least squares production bakers use), with a small λ in the
+// gutter (free texels) and a larger one in the charts, so the fix lands in
+// the gutter where it can. The normal equations are solved by conjugate
+// gradients: Gauss–Seidel sweeps stall on unwrapped layouts (docs/compose.md).
 #pragma once
 
 #include <cstddef>
@@ -48,10 +49,11 @@ struct SeamSearch {
 std::vector<SeamEdge> find_seams(const scene::Scene& scene, const SeamSearch& search = {});
 
 struct SeamOptions {
-  int iterations = 64;          ///< Gauss–Seidel sweeps
-  double step_texels = 0.5;     ///< largest step along an edge, texels
-  double chart_weight = 0.1;    ///< λ of chart texels (A > 0): how firmly they keep their value
-  double gutter_weight = 1e-3;  ///< λ of gutter texels
+  int iterations = 500;         ///< most conjugate-gradient iterations
+  double tolerance = 1e-8;      ///< relative residual at which the solve stops
+  double step_texels = 0.25;    ///< largest step along an edge, texels
+  double chart_weight = 1e-3;   ///< λ of chart texels (A > 0): how firmly they keep their value
+  double gutter_weight = 1e-4;  ///< λ of gutter texels
 };
 
 struct SeamReport {
@@ -68,7 +70,7 @@ struct SeamBlend {
 };
 
 /// Blends every channel but A of `lightmap` across `seams`; A is copied
-/// unchanged. Deterministic (one fixed sweep order, no threads).
+/// unchanged. Deterministic (a sequential solve in one fixed texel order).
 SeamBlend blend_seams(const Image& lightmap, const std::vector<SeamEdge>& seams, const SeamOptions& options = {});
 
 /// Largest |bilerp_a − bilerp_b| over every seam, every channel but A, at

@@ -84,10 +84,10 @@ TEST(BlendSeams, SeamsOfTheCubeVanishOnTheSurface) {
   ASSERT_GT(before, 1.0);  // the face offsets differ by 0.5 to 5
 
   const SeamBlend blend = blend_seams(map, seams);
-  // Values here run 2..12; 0.02 is 0.2 % of the range, below an 8-bit step at any exposure that shows them.
-  EXPECT_LT(seam_mismatch(blend.image, seams), 0.02);
-  // Between the blended samples too (a finer, incommensurate walk).
-  EXPECT_LT(surface_mismatch(blend.image, seams, 97), 0.05);
+  // Values here run 2..12 with jumps of 0.5..5: 1e-3 is 0.01 % of the range, far below an 8-bit step.
+  EXPECT_LT(seam_mismatch(blend.image, seams), 1e-3);
+  // Between the blended samples too (a finer, incommensurate walk through core/bilinear.h).
+  EXPECT_LT(surface_mismatch(blend.image, seams, 97), 2e-3);
   EXPECT_DOUBLE_EQ(blend.report.mismatch_before, before);
   EXPECT_NEAR(blend.report.mismatch_after, seam_mismatch(blend.image, seams), 1e-4);
   EXPECT_EQ(blend.report.edges, 12u);

@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
   app.add_option("--dilate", args.dilate, "Gutter fill, texels (default: the scene's padding with --seams, else 2)")
       ->check(CLI::Range(0, 4096));
   app.add_option("--seams", args.seams, "Scene (glTF) whose UV seams to blend");
-  app.add_option("--seam-iterations", args.seam.iterations, "Gauss-Seidel sweeps of the seam blend")
+  app.add_option("--seam-iterations", args.seam.iterations, "Most conjugate-gradient iterations of the seam blend")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   app.add_option("--seam-max-angle", args.search.max_crease_deg,

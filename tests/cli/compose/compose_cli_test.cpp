@@ -118,8 +118,68 @@ TEST(ComposeCli, SeamsOfAnUnwrappedCubeVanishAndDilationDefaultsToTheScenePaddin
     return out;
   };
   EXPECT_GT(compose::fixture::surface_mismatch(rgb(exr::read_exr(plain.string()).image), seams, 97), 1.0);
-  // 0.02 from the blend (libs/compose seams_test) plus half rounding: 2^-8 relative on values up to 12.
-  EXPECT_LT(compose::fixture::surface_mismatch(rgb(file.image), seams, 97), 0.02 + 2 * 12.0 / 256);
+  // 2e-3 from the blend (libs/compose seams_test) plus half rounding on both sides: 2^-11 relative on values up to 12.
+  EXPECT_LT(compose::fixture::surface_mismatch(rgb(file.image), seams, 97), 2e-3 + 2 * 12.0 / 2048);
+}
+
+// A direct layer baked by hand on `scene`'s lightmap UVs: every texel whose
+// centre lies in a triangle gets a smooth function of its world point plus a
+// jump that depends on the side of the cube (its normal), so every cube edge
+// shows as a discontinuity, and every seam among them as a visible one.
+Image layer_on_layout(const scene::Scene& scene, int resolution) {
+  Image image(resolution, resolution, lightmap_channels(), 0.0f);
+  for (const scene::Mesh& mesh : scene.meshes) {
+    const scene::MatrixX3d world = scene::world_positions(mesh);
+    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+      const Eigen::Vector3d p0 = world.row(mesh.F(f, 0)), p1 = world.row(mesh.F(f, 1)), p2 = world.row(mesh.F(f, 2));
+      const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0).normalized();
+      const double jump = 2.0 * n.x() - 3.0 * n.y() + 1.0 * n.z();
+      const Eigen::Vector2d t0 = mesh.UV1.row(mesh.F(f, 0)), t1 = mesh.UV1.row(mesh.F(f, 1)), t2 = mesh.UV1.row(mesh.F(f, 2));
+      const double area = (t1 - t0).x() * (t2 - t0).y() - (t1 - t0).y() * (t2 - t0).x();
+      for (int y = 0; y < resolution; ++y)
+        for (int x = 0; x < resolution; ++x) {
+          const Eigen::Vector2d c((x + 0.5) / resolution, (y + 0.5) / resolution);
+          auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
+          const double b1 = cross(c - t0, t2 - t0) / area, b2 = cross(t1 - t0, c - t0) / area, b0 = 1 - b1 - b2;
+          if (b0 < 0 || b1 < 0 || b2 < 0) continue;
+          const Eigen::Vector3d p = b0 * p0 + b1 * p1 + b2 * p2;
+          image.at(3, x, y) = 1.0f;
+          for (int ch = 0; ch < 3; ++ch) image.at(ch, x, y) = float(6.0 + (ch + 1) * p.x() - p.y() * p.z() + jump);
+        }
+    }
+  }
+  return image;
+}
+
+TEST(ComposeCli, SeamsOfTheShippedCubeUnwrappedByUnwrapVanish) {
+  if (!fs::exists(test::tool_path("unwrap"))) GTEST_SKIP() << "unwrap is not built";
+  const fs::path dir = test::scratch_dir();
+  const std::string atlas = (dir / "atlas.gltf").string();
+  const test::ToolRun u = run("unwrap", std::string(LM_SOURCE_DIR) + "/scenes/cube.gltf -o " + atlas +
+                                            " --resolution 64 --padding 3");
+  ASSERT_EQ(u.exit_code, 0) << u.err;
+  const scene::Scene scene = scene::read_scene(atlas);
+  const std::vector<compose::SeamEdge> seams = compose::find_seams(scene);
+  // Six squares cannot unfold into one chart with fewer than 7 cut edges (12 edges − 5 of a face spanning tree).
+  ASSERT_GE(seams.size(), 7u);
+  const std::string d = write_layer(dir, "direct", layer_on_layout(scene, 64));
+  const fs::path plain = dir / "plain.exr", blended = dir / "blended.exr";
+  ASSERT_EQ(run("compose", "--direct " + d + " --pixel-type float -o " + quoted(plain)).exit_code, 0);
+  const test::ToolRun r = run("compose", "--direct " + d + " --seams " + atlas + " --pixel-type float -o " + quoted(blended));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const exr::ExrFile file = exr::read_exr(blended.string());
+  EXPECT_EQ(file.attributes.at("compose:dilate"), "3");
+  auto rgb = [](const Image& image) {
+    Image out(image.width, image.height, {"R", "G", "B"});
+    for (const char* c : {"R", "G", "B"}) out.channel(c).texels = image.channel(c).texels;
+    return out;
+  };
+  const double before = compose::fixture::surface_mismatch(rgb(exr::read_exr(plain.string()).image), seams, 97);
+  const double after = compose::fixture::surface_mismatch(rgb(file.image), seams, 97);
+  EXPECT_GT(before, 1.0);  // side jumps differ by 1 to 5
+  // Values run 1..14: 0.05 is under 0.4 % of the range (an 8-bit step of a preview exposed for the maximum).
+  EXPECT_LT(after, 0.05) << "before " << before;
 }
 
 TEST(ComposeCli, SameTexelsAtAnyThreadCount) {
