@@ -96,10 +96,55 @@ class Grower {
       if (chart_of_atom_[seed] >= 0) continue;
       charts.push_back(grow(seed, int(charts.size())));
     }
+    merge_enclosed(charts);
     return charts;
   }
 
  private:
+  // Every face of `part` within the chart angle of the mean normal of `whole` + `part`.
+  bool within_angle(const std::vector<int>& part, const std::vector<int>& whole) const {
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    for (const auto* faces : {&part, &whole})
+      for (int f : *faces) n += s_.area[f] * s_.normal[f];
+    n.normalize();
+    for (const auto* faces : {&part, &whole})
+      for (int f : *faces)
+        if (s_.normal[f].dot(n) < cos_max_) return false;
+    return true;
+  }
+
+  // A chart whose whole border runs along one other chart would leave a hole
+  // in it (not a disk: it would have to split); it joins that chart instead.
+  void merge_enclosed(std::vector<std::vector<int>>& charts) const {
+    std::vector<int> chart_of_face(edges_.size());
+    for (size_t c = 0; c < charts.size(); ++c)
+      for (int f : charts[c]) chart_of_face[f] = int(c);
+    for (bool merged = true; merged;) {
+      merged = false;
+      for (size_t c = 0; c < charts.size(); ++c) {
+        if (charts[c].empty()) continue;
+        int around = -1;
+        bool enclosed = true;
+        for (int f : charts[c]) {
+          for (const Edge& e : edges_[f]) {
+            const int other = e.face < 0 ? -2 : chart_of_face[e.face];
+            if (other == int(c)) continue;
+            if (other == -2 || (around >= 0 && other != around)) enclosed = false;
+            around = other;
+          }
+          if (!enclosed) break;
+        }
+        if (!enclosed || around < 0 || !within_angle(charts[c], charts[around])) continue;
+        for (int f : charts[c]) chart_of_face[f] = around;
+        charts[around].insert(charts[around].end(), charts[c].begin(), charts[c].end());
+        std::sort(charts[around].begin(), charts[around].end());
+        charts[c].clear();
+        merged = true;
+      }
+    }
+    charts.erase(std::remove_if(charts.begin(), charts.end(), [](const auto& c) { return c.empty(); }), charts.end());
+  }
+
   std::vector<int> grow(int seed, int id) {
     ChartState c;
     std::vector<int> faces;

@@ -10,6 +10,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/convex_hull_2.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "atlas/raster.h"
 #include "core/error.h"
@@ -340,14 +341,22 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
       throw Error("a " + std::to_string(o.resolution) + "x" + std::to_string(o.resolution) +
                   " atlas cannot hold the " + what);
   }
-  while (hi / lo > 1.004) {
-    const double mid = std::sqrt(lo * hi);
-    Attempt a = try_pack(charts, angles, order, mid, o);
-    ++result.attempts;
-    if (a.fits)
-      lo = mid, best = std::move(a);
+  // Two densities per round, packed side by side (the machine has two cores):
+  // the bracket shrinks threefold a round. Which bracket survives depends
+  // only on whether each density fits, so the result is the same at any
+  // thread count.
+  while (hi / lo > 1.005) {
+    const double step = std::cbrt(hi / lo), d1 = lo * step, d2 = lo * step * step;
+    Attempt a1, a2;
+    tbb::parallel_invoke([&] { a1 = try_pack(charts, angles, order, d1, o); },
+                         [&] { a2 = try_pack(charts, angles, order, d2, o); });
+    result.attempts += 2;
+    if (a2.fits)
+      lo = d2, best = std::move(a2);
+    else if (a1.fits)
+      lo = d1, hi = d2, best = std::move(a1);
     else
-      hi = mid;
+      hi = d1;
   }
   apply(charts, best, lo, o.resolution);
   result.texels_per_unit = lo;
