@@ -24,9 +24,21 @@ std::string g_tool = "lm";
 std::string g_command_line;
 std::mutex g_stderr_mutex;
 
+// The command line as recorded in output headers. The output path,
+// --threads and --quiet do not change what a tool computes, so they are left
+// out: an output is byte-identical wherever it is written and whatever the
+// thread count.
 std::string command_line(int argc, char** argv) {
   std::ostringstream line;
-  for (int i = 0; i < argc; ++i) line << (i ? " " : "") << argv[i];
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--threads" || arg == "-o" || arg == "--output") {
+      ++i;
+      continue;
+    }
+    if (arg.rfind("--threads=", 0) == 0 || arg.rfind("--output=", 0) == 0 || arg == "-q" || arg == "--quiet") continue;
+    line << (i ? " " : "") << arg;
+  }
   return line.str();
 }
 

@@ -55,9 +55,6 @@ lm::exr::Attributes attributes(const Args& args, const lm::bake::BakeOptions& o,
   put("rays_validity", s.rays_validity);
   put("rays_ao", s.rays_ao);
   put("rays_indirect", s.rays_indirect);
-  char seconds[32];
-  std::snprintf(seconds, sizeof seconds, "%.3f", s.seconds);
-  a["bake:seconds"] = seconds;
   return a;
 }
 

@@ -4,7 +4,6 @@
 // error, exit 1 and no output file.
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -118,7 +117,7 @@ TEST(BakeCli, PointLightOverAPlaneMatchesTheInverseSquareLaw) {
       EXPECT_EQ(file.image.channel("A").texels[o], 1.0f);
     }
   }
-  for (const char* key : {"tool", "version", "command", "bake:rays", "bake:seconds", "bake:samples",
+  for (const char* key : {"tool", "version", "command", "bake:rays", "bake:samples",
                           "bake:effect", "bake:resolution"}) {
     EXPECT_TRUE(file.attributes.count(key)) << key;
   }
@@ -137,22 +136,15 @@ TEST(BakeCli, ResolutionDefaultsToTheAtlasOfTheScene) {
   EXPECT_EQ(lm::exr::read_exr(out.string()).image.width, 8);
 }
 
-TEST(BakeCli, OneAndTwoThreadsWriteTheSameTexels) {
+TEST(BakeCli, OneAndTwoThreadsWriteTheSameBytes) {
   const fs::path dir = lm::test::scratch_dir();
   const std::string scene = PlaneGltf{}.write(dir);
-  for (const char* effect : {"direct", "ao"}) {
+  for (const char* effect : {"direct", "ao", "indirect"}) {
     const fs::path a = dir / "a.exr", b = dir / "b.exr";
     const std::string common = quote(scene) + " --resolution 24 --samples 8 --supersample 2 --quiet --effect " + effect;
     ASSERT_EQ(lm::test::run("bake", common + " -o " + quote(a) + " --threads 1").exit_code, 0);
     ASSERT_EQ(lm::test::run("bake", common + " -o " + quote(b) + " --threads 2").exit_code, 0);
-    const auto ia = lm::exr::read_exr(a.string()).image, ib = lm::exr::read_exr(b.string()).image;
-    ASSERT_EQ(ia.channels.size(), ib.channels.size());
-    for (std::size_t c = 0; c < ia.channels.size(); ++c) {
-      EXPECT_EQ(std::memcmp(ia.channels[c].texels.data(), ib.channels[c].texels.data(),
-                            ia.channels[c].texels.size() * sizeof(float)),
-                0)
-          << effect << " channel " << c;
-    }
+    EXPECT_EQ(lm::test::slurp(a), lm::test::slurp(b)) << effect;
   }
 }
 
