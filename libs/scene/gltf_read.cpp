@@ -194,8 +194,10 @@ struct Reader {
     mesh.gltf_node = node_index;
     mesh.gltf_mesh = mesh_index;
     mesh.gltf_primitive = primitive_index;
-    for (const auto& [name, index] : p.attributes) {
-      Eigen::MatrixXd values = accessor(index, label + " " + name);
+    for (const auto& attribute : p.attributes) {
+      // A named copy: C++17 lambdas cannot capture structured bindings.
+      const std::string& name = attribute.first;
+      Eigen::MatrixXd values = accessor(attribute.second, label + " " + name);
       auto check_shape = [&](int columns) {
         if (values.cols() != columns) fail(label + ": " + name + " has " + std::to_string(values.cols()) + " components");
       };
@@ -332,6 +334,8 @@ struct Reader {
     scene.atlas.resolution = lightmap.value("resolution", 0);
     scene.atlas.padding = lightmap.value("padding", 0);
     scene.atlas.texels_per_unit = lightmap.value("texels_per_unit", 0.0);
+    scene.atlas.lightmap = lightmap.value("image", std::string());
+    scene.atlas.preview = lightmap.value("preview", std::string());
   }
 };
 

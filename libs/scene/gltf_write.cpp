@@ -491,6 +491,8 @@ struct Writer {
     j["asset"]["extras"]["lightmap"] = Json{{"resolution", scene.atlas.resolution},
                                             {"padding", scene.atlas.padding},
                                             {"texels_per_unit", scene.atlas.texels_per_unit}};
+    if (!scene.atlas.lightmap.empty()) j["asset"]["extras"]["lightmap"]["image"] = scene.atlas.lightmap;
+    if (!scene.atlas.preview.empty()) j["asset"]["extras"]["lightmap"]["preview"] = scene.atlas.preview;
   }
 
   void write_buffer(bool binary) {

@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <map>
 
+#include "core/atomic_write.h"
 #include "core/error.h"
+#include "scene/mesh_file_check.h"
 #include "scene/openmesh_mesh.h"
 
 namespace lm::scene {
@@ -95,6 +97,9 @@ Scene read_openmesh_file(const std::string& path) {
   silence_openmesh();
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) throw Error(path, "cannot open: No such file");
+  const std::string ext = lower_extension(path);
+  if (ext == ".obj") check_obj_file(path, read_file_bytes(path));
+  if (ext == ".off") check_off_file(path, read_file_bytes(path));
   PolyMesh poly;
   poly.request_vertex_normals();
   poly.request_vertex_texcoords2D();

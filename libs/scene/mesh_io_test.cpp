@@ -139,14 +139,27 @@ TEST_F(MeshIo, BadMeshFilesThrowNamingTheFile) {
         }
       },
       lm::Error);
-  // OpenMesh's OBJ parser stops at "nan", so the face is lost: still an error, naming the file.
-  std::ofstream(dir / "nan.obj") << "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n";
-  try {
-    (void)read_scene((dir / "nan.obj").string());
-    ADD_FAILURE() << "NaN accepted";
-  } catch (const lm::Error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind((dir / "nan.obj").string() + ": ", 0), 0u) << e.what();
-  }
+  auto expect_error = [&](const std::string& name, const std::string& text, const std::string& problem) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << text;
+    try {
+      (void)read_scene(path);
+      ADD_FAILURE() << name << " accepted";
+    } catch (const lm::Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path + ": ", 0), 0u) << e.what();
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+    }
+  };
+  expect_error("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "mesh \"nan\": 1 vertices have NaN positions");
+  expect_error("inf.obj", "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n", "1 vertices have infinite positions");
+  // OpenMesh itself would write past its arrays on these.
+  expect_error("index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "line 4: vertex index 9 out of range (3 defined)");
+  expect_error("relative.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n", "out of range");
+  expect_error("uv.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n", "texture coordinate index 2");
+  expect_error("short.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", "at least three");
+  expect_error("index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "vertex index 3 out of range");
+  expect_error("cut.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", "ends after 2 of 3 vertices");
+  expect_error("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "NaN positions");
   std::ofstream(dir / "empty.off") << "OFF\n0 0 0\n";
   EXPECT_THROW((void)read_scene((dir / "empty.off").string()), lm::Error);
   EXPECT_THROW((void)read_scene((dir / "scene.xyz").string()), lm::Error);

@@ -73,6 +73,8 @@ struct AtlasInfo {
   int resolution = 0;          ///< texels per side of the square atlas; 0 = unknown
   int padding = 0;             ///< gutter texels between charts
   double texels_per_unit = 0;  ///< texels per metre at the standard layout
+  std::string lightmap;        ///< URI of the baked lightmap (EXR) relative to the glTF; empty = none
+  std::string preview;         ///< URI of its 8-bit preview (PNG); empty = none
 };
 
 struct GltfDocument;  // the original glTF, kept for lossless writing (scene_io.cpp)

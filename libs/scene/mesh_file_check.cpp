@@ -1,0 +1,147 @@
+#include "scene/mesh_file_check.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include "core/error.h"
+
+namespace lm::scene {
+namespace {
+
+struct NonFinite {
+  long nan = 0, infinite = 0;
+  void count(const double xyz[3]) {
+    if (std::isnan(xyz[0]) || std::isnan(xyz[1]) || std::isnan(xyz[2])) ++nan;
+    else if (!std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2])) ++infinite;
+  }
+  void check(const std::string& path) const {
+    const std::string label = "mesh \"" + std::filesystem::path(path).stem().string() + "\": ";
+    if (nan > 0) throw Error(path, label + std::to_string(nan) + " vertices have NaN positions");
+    if (infinite > 0) throw Error(path, label + std::to_string(infinite) + " vertices have infinite positions");
+  }
+};
+
+// Three numbers (strtod also reads "nan" and "inf") from the start of `text`.
+bool read_xyz(const char* text, double xyz[3]) {
+  char* end = nullptr;
+  for (int k = 0; k < 3; ++k) {
+    xyz[k] = std::strtod(text, &end);
+    if (end == text) return false;
+    text = end;
+  }
+  return true;
+}
+
+[[noreturn]] void fail_line(const std::string& path, long line, const std::string& problem) {
+  throw Error(path, "line " + std::to_string(line) + ": " + problem);
+}
+
+// One OBJ index ("7", "-1"): 1-based, negative counts back from the last defined.
+void check_obj_index(const std::string& path, long line, const std::string& text, long defined, const char* what) {
+  if (text.empty()) return;  // "1//3" leaves the texture index out
+  char* end = nullptr;
+  const long value = std::strtol(text.c_str(), &end, 10);
+  if (*end != '\0' || value == 0) fail_line(path, line, std::string("bad ") + what + " index \"" + text + "\"");
+  const long index = value > 0 ? value : defined + value + 1;
+  if (index < 1 || index > defined)
+    fail_line(path, line, std::string(what) + " index " + std::to_string(value) + " out of range (" + std::to_string(defined) + " defined)");
+}
+
+}  // namespace
+
+void check_obj_file(const std::string& path, const std::string& bytes) {
+  std::istringstream in(bytes);
+  std::string text;
+  long line = 0, v = 0, vt = 0, vn = 0;
+  NonFinite non_finite;
+  while (std::getline(in, text)) {
+    ++line;
+    std::istringstream fields(text);
+    std::string tag;
+    fields >> tag;
+    if (tag == "v") {
+      double xyz[3];
+      std::string rest;
+      std::getline(fields, rest);
+      if (!read_xyz(rest.c_str(), xyz)) fail_line(path, line, "a vertex needs three coordinates");
+      non_finite.count(xyz);
+      ++v;
+    } else if (tag == "vt") {
+      ++vt;
+    } else if (tag == "vn") {
+      ++vn;
+    } else if (tag == "f") {
+      std::string corner;
+      int corners = 0;
+      while (fields >> corner) {
+        ++corners;
+        std::vector<std::string> parts(1);
+        for (const char c : corner) {
+          if (c == '/') parts.emplace_back();
+          else parts.back() += c;
+        }
+        if (parts[0].empty() || parts.size() > 3) fail_line(path, line, "bad face corner \"" + corner + "\"");
+        check_obj_index(path, line, parts[0], v, "vertex");
+        if (parts.size() > 1) check_obj_index(path, line, parts[1], vt, "texture coordinate");
+        if (parts.size() > 2) check_obj_index(path, line, parts[2], vn, "normal");
+      }
+      if (corners < 3) fail_line(path, line, "a face needs at least three vertices");
+    }
+  }
+  non_finite.check(path);
+}
+
+void check_off_file(const std::string& path, const std::string& bytes) {
+  std::istringstream in(bytes);
+  std::string text;
+  long line = 0;
+  // The next line that is not blank or a comment.
+  auto next = [&](std::string& out) {
+    while (std::getline(in, out)) {
+      ++line;
+      const auto start = out.find_first_not_of(" \t\r");
+      if (start == std::string::npos || out[start] == '#') continue;
+      out = out.substr(start);
+      return true;
+    }
+    return false;
+  };
+  if (!next(text)) throw Error(path, "empty OFF file");
+  if (text.find("BINARY") != std::string::npos) return;
+  std::istringstream header(text);
+  std::string keyword;
+  header >> keyword;
+  if (keyword.find("OFF") == std::string::npos) throw Error(path, "line 1: not an OFF file");
+  long nv = -1, nf = -1;
+  if (!(header >> nv >> nf)) {
+    if (!next(text)) throw Error(path, "no vertex and face counts");
+    std::istringstream counts(text);
+    if (!(counts >> nv >> nf)) fail_line(path, line, "bad vertex and face counts");
+  }
+  if (nv < 0 || nf < 0) fail_line(path, line, "negative counts");
+  NonFinite non_finite;
+  for (long i = 0; i < nv; ++i) {
+    if (!next(text)) throw Error(path, "ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices");
+    double xyz[3];
+    if (!read_xyz(text.c_str(), xyz)) fail_line(path, line, "a vertex needs three coordinates");
+    non_finite.count(xyz);
+  }
+  for (long f = 0; f < nf; ++f) {
+    if (!next(text)) throw Error(path, "ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
+    std::istringstream face(text);
+    long n = 0;
+    if (!(face >> n) || n < 3) fail_line(path, line, "a face needs at least three vertices");
+    for (long k = 0; k < n; ++k) {
+      long index = -1;
+      if (!(face >> index)) fail_line(path, line, "face has fewer indices than it says");
+      if (index < 0 || index >= nv)
+        fail_line(path, line, "vertex index " + std::to_string(index) + " out of range (" + std::to_string(nv) + " vertices)");
+    }
+  }
+  non_finite.check(path);
+}
+
+}  // namespace lm::scene
