@@ -315,7 +315,9 @@ TEST_F(GltfIo, LightmapUvsPerInstanceSplitTheSharedMeshAndSurvive) {
     mesh.UV1 = MatrixX2d::Constant(mesh.vertex_count(), 2, 0.125 * static_cast<double>(i + 1));
     mesh.UV1(0, 0) = 0.1 + 1e-9;  // not a float: must be written as float and read back as that float
   }
-  scene.atlas = AtlasInfo{512, 3, 40.5};
+  scene.atlas.resolution = 512;
+  scene.atlas.padding = 3;
+  scene.atlas.texels_per_unit = 40.5;
   write_scene(file("out.gltf"), scene);
   const Json before = read_json(file("in.gltf")), after = read_json(file("out.gltf"));
   expect_unchanged_parts(before, after);
