@@ -76,9 +76,13 @@ void add_face_or_split(TriMesh& trimesh, const std::array<int, 3>& corners, int 
   TriMesh::FaceHandle face = trimesh.add_face(v[0], v[1], v[2]);
   if (!face.is_valid()) {
     for (int k = 0; k < 3; ++k) {
-      const TriMesh::VertexHandle copy = trimesh.add_vertex(trimesh.point(v[k]));
-      trimesh.set_normal(copy, trimesh.normal(v[k]));
-      trimesh.set_texcoord2D(copy, trimesh.texcoord2D(v[k]));
+      // Copies first: add_vertex may reallocate the arrays these would refer into.
+      const TriMesh::Point point = trimesh.point(v[k]);
+      const TriMesh::Normal normal = trimesh.normal(v[k]);
+      const TriMesh::TexCoord2D uv = trimesh.texcoord2D(v[k]);
+      const TriMesh::VertexHandle copy = trimesh.add_vertex(point);
+      trimesh.set_normal(copy, normal);
+      trimesh.set_texcoord2D(copy, uv);
       trimesh.property(source_vertex, copy) = trimesh.property(source_vertex, v[k]);
       v[k] = copy;
     }

@@ -70,7 +70,8 @@ TEST(OpenMeshMesh, SplittingAVertexAtASeamCopiesAllItsAttributes) {
   // Give face 1 its own copy of vertex 0 and move that copy in UV1, as a seam split does.
   OpenMesh::VPropHandleT<int> source;
   ASSERT_TRUE(trimesh.get_property_handle(source, kSourceVertexProperty));
-  const auto copy = trimesh.add_vertex(trimesh.point(trimesh.vertex_handle(0)));
+  const TriMesh::Point corner = trimesh.point(trimesh.vertex_handle(0));  // a copy: add_vertex reallocates
+  const auto copy = trimesh.add_vertex(corner);
   trimesh.property(source, copy) = 0;
   trimesh.set_texcoord2D(copy, TriMesh::TexCoord2D(0.9, 0.9));
   const auto f1 = trimesh.face_handle(1);
