@@ -41,10 +41,10 @@ struct Gradient {
 struct RelaxOptions {
   int max_steps = 100000;      ///< step budget (all levels together)
   double epsilon = 1e-3;       ///< stop when the largest neighbour density difference is below
-  double tolerance = 1e-4;     ///< ... and the largest node move of a step is below (texels)
+  double tolerance = 1e-3;     ///< ... and the largest node move of a step is below (texels)
   double transfer = 0.1;       ///< energy transfer coefficient k, in (0, 1/8]
   bool dynamic = false;        ///< per-edge coefficient at the local stability bound instead of k
-  double gain = 8.0;           ///< stiffness contrast: a cell of energy 1 rests gain+1 times wider
+  double gain = 16.0;          ///< stiffness contrast: a cell of energy 1 rests gain+1 times wider
   double empty_mass = 0.25;    ///< rest size of empty atlas cells relative to a flat chart cell
   int padding = 2;             ///< texels of gutter kept rigid around charts
   double rigidity = 8.0;       ///< stiffness of gutter springs relative to a flat chart cell

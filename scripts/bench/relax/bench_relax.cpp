@@ -1,8 +1,8 @@
 // Wall time and steps of `relax` on synthetic shadow-edge gradients
 // (four charts, 2-texel gutters, a band of empty space), 256² … 2048², for
-// the plain and the multi-resolution schedule. Plain runs are capped at
-// --benchmark_filter-selectable step budgets above 512² (they would take
-// hours); their counters say whether they converged.
+// the plain and the multi-resolution schedule. Plain runs are capped at a
+// step budget (they need O(N²) steps: hours at 2048²); their counters say
+// whether they converged, and time / steps gives their cost per step.
 #include <benchmark/benchmark.h>
 
 #include "relax/relax.h"
@@ -37,10 +37,10 @@ void BM_RelaxPlain(benchmark::State& state) { run(state, lm::relax::Schedule::Pl
 
 BENCHMARK(BM_RelaxMultires)->Arg(256)->Arg(512)->Arg(1024)->Arg(2048)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_RelaxPlain)
-    ->Args({256, 1000000})
-    ->Args({512, 2000})
-    ->Args({1024, 500})
-    ->Args({2048, 100})
+    ->Args({256, 2000})
+    ->Args({512, 500})
+    ->Args({1024, 100})
+    ->Args({2048, 20})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_MAIN();

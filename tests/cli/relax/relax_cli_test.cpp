@@ -70,7 +70,9 @@ TEST(RelaxCli, OneThreadAndTwoThreadsWriteTheSameWarp) {
     EXPECT_EQ(std::memcmp(ta.data(), tb.data(), ta.size() * sizeof(float)), 0) << c;
   }
   for (const auto& [key, value] : wa.attributes) {
-    if (key.rfind("relax:", 0) == 0) EXPECT_EQ(wb.attributes.at(key), value) << key;
+    if (key.rfind("relax:", 0) == 0) {
+      EXPECT_EQ(wb.attributes.at(key), value) << key;
+    }
   }
 }
 
