@@ -43,11 +43,11 @@ double min_area_box_angle(const ChartUV& c) {
   return best_angle;
 }
 
-std::vector<double> orientations(const ChartUV& c) {
+std::vector<double> orientations(const ChartUV& c, int quarter_turns) {
   std::vector<double> angles;
   const double box = min_area_box_angle(c);
   for (double base : {0.0, box})
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < quarter_turns; ++k) {
       const double a = std::fmod(base + k * kPi / 2 + 4 * kPi, 2 * kPi);
       bool seen = false;
       for (double b : angles) seen |= std::abs(std::remainder(a - b, 2 * kPi)) < 1e-6;
@@ -308,7 +308,7 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
   std::vector<std::vector<double>> angles(charts.size());
   tbb::parallel_for(size_t(0), charts.size(), [&](size_t i) {
     area[i] = charts[i].surface_area();
-    angles[i] = orientations(charts[i]);
+    angles[i] = orientations(charts[i], std::clamp(o.quarter_turns, 1, 4));
   });
   std::vector<int> order(charts.size());
   std::iota(order.begin(), order.end(), 0);

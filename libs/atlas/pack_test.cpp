@@ -11,6 +11,14 @@
 namespace lm::atlas {
 namespace {
 
+PackOptions options(int resolution, double texels_per_unit = 0) {
+  PackOptions o;
+  o.resolution = resolution;
+  o.padding = 2;
+  o.texels_per_unit = texels_per_unit;
+  return o;
+}
+
 // Random convex quads and triangles of a wide range of sizes (metres).
 std::vector<ChartUV> random_charts(int count, double scale) {
   std::vector<ChartUV> charts;
@@ -30,7 +38,7 @@ std::vector<ChartUV> random_charts(int count, double scale) {
 
 TEST(Pack, ChartsKeepThePaddingApartAndStayInTheAtlas) {
   std::vector<ChartUV> charts = random_charts(60, 1.0);
-  const PackResult r = pack_charts(charts, {256, 2, 0});
+  const PackResult r = pack_charts(charts, options(256));
   EXPECT_GT(r.texels_per_unit, 0);
   const check::CheckReport report = test::check_charts(charts, 256, 2);
   EXPECT_TRUE(report.is_valid()) << report.describe();
@@ -38,15 +46,15 @@ TEST(Pack, ChartsKeepThePaddingApartAndStayInTheAtlas) {
 
 TEST(Pack, EveryChartGetsTheSameTexelDensity) {
   std::vector<ChartUV> charts = random_charts(30, 1.0);
-  const PackResult r = pack_charts(charts, {256, 2, 0});
+  const PackResult r = pack_charts(charts, options(256));
   for (const ChartUV& c : charts)
     EXPECT_NEAR(std::sqrt(c.uv_area() / c.surface_area()) * 256, r.texels_per_unit, 1e-9 * r.texels_per_unit);
 }
 
 TEST(Pack, UnitsScaleOnlyTheDensity) {
   std::vector<ChartUV> metres = random_charts(40, 1.0), centimetres = random_charts(40, 100.0);
-  const PackResult a = pack_charts(metres, {256, 2, 0});
-  const PackResult b = pack_charts(centimetres, {256, 2, 0});
+  const PackResult a = pack_charts(metres, options(256));
+  const PackResult b = pack_charts(centimetres, options(256));
   EXPECT_NEAR(b.texels_per_unit * 100, a.texels_per_unit, 1e-9 * a.texels_per_unit);
   for (size_t c = 0; c < metres.size(); ++c)
     for (size_t v = 0; v < metres[c].uv.size(); ++v)
@@ -56,17 +64,17 @@ TEST(Pack, UnitsScaleOnlyTheDensity) {
 TEST(Pack, LargestDensityThatFitsIsTight) {
   // The density found fits again; 10% more (21% more area) does not.
   std::vector<ChartUV> charts = random_charts(40, 1.0);
-  const PackResult r = pack_charts(charts, {256, 2, 0});
+  const PackResult r = pack_charts(charts, options(256));
   std::vector<ChartUV> again = random_charts(40, 1.0);
-  EXPECT_NO_THROW(pack_charts(again, {256, 2, r.texels_per_unit}));
+  EXPECT_NO_THROW(pack_charts(again, options(256, r.texels_per_unit)));
   again = random_charts(40, 1.0);
-  EXPECT_THROW(pack_charts(again, {256, 2, r.texels_per_unit * 1.1}), Error);
+  EXPECT_THROW(pack_charts(again, options(256, r.texels_per_unit * 1.1)), Error);
 }
 
 TEST(Pack, TooSmallAnAtlasIsAnError) {
   std::vector<ChartUV> charts = random_charts(100, 1.0);
   // 100 charts need at least 100 texels plus two of padding between them: 16² cannot hold them.
-  EXPECT_THROW(pack_charts(charts, {16, 2, 0}), Error);
+  EXPECT_THROW(pack_charts(charts, options(16)), Error);
 }
 
 }  // namespace

@@ -141,7 +141,9 @@ UnwrapResult unwrap(const scene::Scene& scene, const UnwrapOptions& o) {
     else if (!scene.is_receiver(mesh))
       mesh.UV1.resize(0, 2);
   });
-  result.scene.atlas = {o.pack.resolution, o.pack.padding, packed.texels_per_unit};
+  result.scene.atlas.resolution = o.pack.resolution;
+  result.scene.atlas.padding = o.pack.padding;
+  result.scene.atlas.texels_per_unit = packed.texels_per_unit;
   r.seconds_total = seconds_since(start);
   measure_atlas(result.charts, r);
   return result;

@@ -48,6 +48,7 @@ void warn_about(const lm::atlas::UnwrapReport& r) {
 
 void run_unwrap(const Args& a) {
   const lm::scene::Scene scene = lm::scene::read_scene(a.input);
+  for (const std::string& warning : scene.warnings) lm::cli::warn(a.input + ": " + warning);
   lm::atlas::UnwrapResult result;
   try {
     result = lm::atlas::unwrap(scene, a.unwrap);
