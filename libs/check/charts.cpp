@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <numeric>
 
-#include <tbb/parallel_sort.h>
+#include <tbb/parallel_for.h>
 
 namespace lm::check {
 namespace {
@@ -47,32 +47,35 @@ int chart_count(const std::vector<int>& charts) {
 }
 
 std::vector<char> chart_boundary_triangles(const IndexMatrix& F, const std::vector<int>& charts) {
-  struct HalfEdge {
-    std::uint64_t key;  // (min vertex, max vertex)
-    std::uint32_t face;
-  };
-  std::vector<HalfEdge> edges(std::size_t(F.rows()) * 3);
+  // Faces around each vertex (CSR, by counting), then for every edge (a, b)
+  // of a face, the faces around a that also hold b.
+  Eigen::Index n = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) n = std::max<Eigen::Index>(n, F.row(f).maxCoeff() + 1);
+  std::vector<std::uint32_t> start(static_cast<std::size_t>(n) + 1, 0);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const auto a = std::uint32_t(F(f, k));
-      const auto b = std::uint32_t(F(f, (k + 1) % 3));
-      edges[std::size_t(f) * 3 + std::size_t(k)] =
-          HalfEdge{(std::uint64_t(std::min(a, b)) << 32) | std::max(a, b), std::uint32_t(f)};
-    }
+    for (int k = 0; k < 3; ++k) ++start[std::size_t(F(f, k)) + 1];
   }
-  tbb::parallel_sort(edges.begin(), edges.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return x.key != y.key ? x.key < y.key : x.face < y.face;
-  });
+  for (std::size_t v = 0; v + 1 < start.size(); ++v) start[v + 1] += start[v];
+  std::vector<std::uint32_t> faces(start.back());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) faces[fill[std::size_t(F(f, k))]++] = std::uint32_t(f);
+  }
   std::vector<char> boundary(std::size_t(F.rows()), 0);
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i + 1;
-    while (j < edges.size() && edges[j].key == edges[i].key) ++j;
-    const bool interior = j - i == 2 && charts[edges[i].face] == charts[edges[i + 1].face];
-    if (!interior) {
-      for (std::size_t k = i; k < j; ++k) boundary[edges[k].face] = 1;
+  tbb::parallel_for(Eigen::Index(0), F.rows(), [&](Eigen::Index f) {
+    for (int k = 0; k < 3 && !boundary[std::size_t(f)]; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      int sharing = 0;       // faces holding edge (a, b), this one included
+      bool same_chart = true;
+      for (std::uint32_t i = start[std::size_t(a)]; i < start[std::size_t(a) + 1]; ++i) {
+        const std::uint32_t g = faces[i];
+        if (F(g, 0) != b && F(g, 1) != b && F(g, 2) != b) continue;
+        ++sharing;
+        same_chart &= charts[g] == charts[std::size_t(f)];
+      }
+      if (sharing != 2 || !same_chart) boundary[std::size_t(f)] = 1;
     }
-    i = j;
-  }
+  });
   return boundary;
 }
 

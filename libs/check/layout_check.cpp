@@ -1,8 +1,10 @@
 #include "check/layout_check.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 
 #include <CGAL/box_intersection_d.h>
@@ -35,6 +37,7 @@ struct Flat {
   std::vector<std::size_t> first;       // first global triangle of each used mesh, + total
   std::vector<int> chart;               // global chart per triangle
   std::vector<UvTriangle> uv;           // per triangle
+  std::vector<std::array<std::uint32_t, 3>> vertex;  // per triangle: vertices, numbered across meshes
   std::vector<char> boundary;           // per triangle: on its chart's boundary
   std::size_t chart_count = 0;
 
@@ -73,7 +76,9 @@ Flat flatten(const std::vector<UvMesh>& meshes) {
     total += std::size_t(meshes[m].F->rows());
   }
   flat.first.push_back(total);
+  std::size_t vertex_count = 0;
   flat.uv.resize(total);
+  flat.vertex.resize(total);
   flat.chart.resize(total);
   flat.boundary.resize(total);
   for (std::size_t u = 0; u + 1 < flat.first.size(); ++u) {
@@ -82,8 +87,14 @@ Flat flatten(const std::vector<UvMesh>& meshes) {
     const std::vector<char> boundary = chart_boundary_triangles(*mesh.F, charts);
     const std::size_t base = flat.first[u];
     const std::size_t chart_base = flat.chart_count;
+    const auto vertex_base = std::uint32_t(vertex_count);
+    vertex_count += std::size_t(mesh.UV->rows());
     tbb::parallel_for(std::size_t(0), std::size_t(mesh.F->rows()), [&](std::size_t f) {
-      for (int k = 0; k < 3; ++k) flat.uv[base + f][std::size_t(k)] = mesh.UV->row((*mesh.F)(Eigen::Index(f), k)).transpose();
+      for (int k = 0; k < 3; ++k) {
+        const int v = (*mesh.F)(Eigen::Index(f), k);
+        flat.uv[base + f][std::size_t(k)] = mesh.UV->row(v).transpose();
+        flat.vertex[base + f][std::size_t(k)] = vertex_base + std::uint32_t(v);
+      }
       flat.chart[base + f] = int(chart_base) + charts[f];
       flat.boundary[base + f] = boundary[f];
     });
@@ -122,6 +133,65 @@ Box box_of(const UvTriangle& t, std::size_t g, double grow_u, double grow_v) {
   return b;
 }
 
+// All intersecting pairs of `boxes`, each handed once to `report(a, b)`
+// (which must be thread-safe). CGAL's box_intersection_d runs sequentially
+// in each of a few vertical strips, in parallel: a box goes to every strip
+// its x-range meets, and a pair is reported only by the strip holding the
+// left end of the pair's common x-range, so exactly once.
+template <class Report>
+void intersecting_box_pairs(const std::vector<Box>& boxes, Report&& report) {
+  if (boxes.empty()) return;
+  constexpr std::size_t kStrips = 32;
+  std::vector<double> lows(boxes.size());
+  for (std::size_t i = 0; i < boxes.size(); ++i) lows[i] = boxes[i].lo[0];
+  std::vector<double> cut(kStrips + 1);
+  for (std::size_t s = 1; s < kStrips; ++s) {
+    auto nth = lows.begin() + std::ptrdiff_t(s * lows.size() / kStrips);
+    std::nth_element(lows.begin(), nth, lows.end());
+    cut[s] = *nth;
+  }
+  cut[0] = -std::numeric_limits<double>::infinity();
+  cut[kStrips] = std::numeric_limits<double>::infinity();
+  std::sort(cut.begin(), cut.end());
+  tbb::parallel_for(std::size_t(0), kStrips, [&](std::size_t s) {
+    const double x0 = cut[s], x1 = cut[s + 1];
+    if (!(x0 < x1)) return;
+    std::vector<Box> strip;
+    for (const Box& b : boxes) {
+      if (b.hi[0] >= x0 && b.lo[0] < x1) strip.push_back(b);
+    }
+    CGAL::box_self_intersection_d<CGAL::Sequential_tag>(strip.begin(), strip.end(), [&](const Box& a, const Box& b) {
+      const double left = std::max(a.lo[0], b.lo[0]);
+      if (left >= x0 && left < x1) report(a, b);
+    });
+  });
+}
+
+// Most candidate pairs are neighbours across an edge: two orientations
+// decide them. The others take the general separating-axis test.
+bool interiors_overlap(const Flat& flat, std::uint32_t a, std::uint32_t b) {
+  const auto& va = flat.vertex[a];
+  const auto& vb = flat.vertex[b];
+  int shared = 0, ka = -1, kb = -1;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (va[std::size_t(i)] == vb[std::size_t(j)]) ++shared;
+    }
+  }
+  if (shared == 2) {
+    for (int i = 0; i < 3; ++i) {
+      const auto x = va[std::size_t(i)];
+      if (x != vb[0] && x != vb[1] && x != vb[2]) ka = i;
+      const auto y = vb[std::size_t(i)];
+      if (y != va[0] && y != va[1] && y != va[2]) kb = i;
+    }
+    const UvTriangle& ta = flat.uv[a];
+    return folds_over_shared_edge(ta[std::size_t((ka + 1) % 3)], ta[std::size_t((ka + 2) % 3)], ta[std::size_t(ka)],
+                                  flat.uv[b][std::size_t(kb)]);
+  }
+  return check::interiors_overlap(flat.uv[a], flat.uv[b]);
+}
+
 std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(const Flat& flat,
                                                                        const std::vector<signed char>& orient) {
   std::vector<Box> boxes;
@@ -130,8 +200,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(const Fla
     if (orient[g] != 0 && is_finite(flat.uv[g])) boxes.push_back(box_of(flat.uv[g], g, 0.0, 0.0));
   }
   tbb::enumerable_thread_specific<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found;
-  CGAL::box_self_intersection_d<CGAL::Parallel_tag>(boxes.begin(), boxes.end(), [&](const Box& a, const Box& b) {
-    if (interiors_overlap(flat.uv[a.index], flat.uv[b.index])) {
+  intersecting_box_pairs(boxes, [&](const Box& a, const Box& b) {
+    if (interiors_overlap(flat, a.index, b.index)) {
       found.local().emplace_back(std::min(a.index, b.index), std::max(a.index, b.index));
     }
   });
@@ -157,7 +227,7 @@ std::vector<CloseChart> close_chart_pairs(const Flat& flat, const CheckOptions& 
   // 1e-7 texels short, so distances within kPaddingSlack count as the padding.
   const double limit = options.padding - kPaddingSlack;
   tbb::enumerable_thread_specific<std::vector<CloseChart>> found;
-  CGAL::box_self_intersection_d<CGAL::Parallel_tag>(boxes.begin(), boxes.end(), [&](const Box& a, const Box& b) {
+  intersecting_box_pairs(boxes, [&](const Box& a, const Box& b) {
     if (flat.chart[a.index] == flat.chart[b.index]) return;
     const double d = linf_distance(flat.uv[a.index], flat.uv[b.index], sx, sy);
     if (d < limit) found.local().push_back(CloseChart{std::min(a.index, b.index), std::max(a.index, b.index), d});

@@ -26,6 +26,8 @@ bool an_edge_of_a_separates(const std::array<Point, 3>& a, int sa, const std::ar
     const Point& q = a[(e + 1) % 3];
     bool separates = true;
     for (const Point& r : b) {
+      // A shared corner lies on the line: skip the (exact, slow) collinear case.
+      if (r == p || r == q) continue;
       if (sign_of(p, q, r) == sa) {
         separates = false;
         break;
@@ -83,6 +85,10 @@ bool interiors_overlap(const UvTriangle& a, const UvTriangle& b) {
   const int sb = sign_of(pb[0], pb[1], pb[2]);
   if (sa == 0 || sb == 0) return false;
   return !an_edge_of_a_separates(pa, sa, pb) && !an_edge_of_a_separates(pb, sb, pa);
+}
+
+bool folds_over_shared_edge(const Uv& p, const Uv& q, const Uv& a, const Uv& b) {
+  return sign_of(point(p), point(q), point(a)) == sign_of(point(p), point(q), point(b));
 }
 
 double linf_distance(const UvTriangle& a, const UvTriangle& b, double sx, double sy) {

@@ -24,6 +24,11 @@ int orientation(const UvTriangle& t);
 /// no interior: false.
 bool interiors_overlap(const UvTriangle& a, const UvTriangle& b);
 
+/// For two non-degenerate triangles sharing the edge (p, q), with third
+/// corners a and b: their interiors overlap exactly when a and b lie on the
+/// same side of the edge (exact).
+bool folds_over_shared_edge(const Uv& p, const Uv& q, const Uv& a, const Uv& b);
+
 /// Chebyshev (L∞) distance between two closed triangles after scaling u by
 /// `sx` and v by `sy` (texels per unit UV), 0 when they intersect. Computed
 /// in double precision: the closest pair of two convex polygons always has

@@ -53,17 +53,21 @@ inline scene::Scene scene_of(std::vector<scene::Mesh> meshes, int resolution, in
   return s;
 }
 
-/// Rotation about (0.5, 0.5) by an angle θ0·(1 − r/R)² that falls to 0 at
+/// Rotation of `p` about `c` by an angle θ0·(1 − r/R)² that falls to 0 at
 /// radius R: a bijection that bends straight lines into spirals.
-inline WarpGrid twist_warp(int resolution, double theta0, double radius) {
-  return warp_from_function(resolution, resolution, [&](const Eigen::Vector2d& p) {
-    const Eigen::Vector2d c(0.5, 0.5);
-    const Eigen::Vector2d d = p - c;
-    const double r = d.norm();
-    if (r >= radius) return p;
-    const double a = theta0 * (1 - r / radius) * (1 - r / radius);
-    return Eigen::Vector2d(c + Eigen::Rotation2Dd(a) * d);
-  });
+inline Eigen::Vector2d twist(const Eigen::Vector2d& p, double theta0, double radius, const Eigen::Vector2d& c) {
+  const Eigen::Vector2d d = p - c;
+  const double r = d.norm();
+  if (r >= radius) return p;
+  const double a = theta0 * (1 - r / radius) * (1 - r / radius);
+  return Eigen::Vector2d(c + Eigen::Rotation2Dd(a) * d);
+}
+
+/// The twist as a warp grid.
+inline WarpGrid twist_warp(int resolution, double theta0, double radius,
+                           const Eigen::Vector2d& c = Eigen::Vector2d(0.5, 0.5)) {
+  return warp_from_function(resolution, resolution,
+                            [&](const Eigen::Vector2d& p) { return twist(p, theta0, radius, c); });
 }
 
 }  // namespace lm::warp::testing
