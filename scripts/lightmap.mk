@@ -88,11 +88,9 @@ layer_flags := $(if $(filter direct,$(effects)),--direct $(final_direct)) \
                $(if $(filter ao,$(effects)),--ao $(OUT)/ao.exr) \
                $(if $(filter indirect,$(effects)),--indirect $(OUT)/indirect.exr)
 
-$(OUT)/final.exr: $(layers) $(final_layout) $(compose_options) $(BIN)/compose
-	$(STAGE) compose $(BIN)/compose -o $@ $(COMMON) $(layer_flags) --seams $(final_layout) --png $(OUT)/final.png $(COMPOSE_OPTS)
-
-$(OUT)/final.gltf: $(final_layout) $(OUT)/final.exr $(BIN)/compose
-	$(STAGE) attach $(BIN)/compose --attach $(final_layout) --lightmap final.exr --lightmap-png final.png -o $@ $(COMMON)
+$(OUT)/final.exr $(OUT)/final.gltf &: $(layers) $(final_layout) $(compose_options) $(BIN)/compose
+	$(STAGE) compose $(BIN)/compose -o $(OUT)/final.exr $(COMMON) $(layer_flags) --seams $(final_layout) \
+	  --png $(OUT)/final.png --scene-out $(OUT)/final.gltf $(COMPOSE_OPTS)
 
 $(OUT)/pictures.stamp: $(OUT)/final.exr $(OUT)/pass0.exr $(final_layout) $(BIN)/preview
 	$(STAGE) preview $(ROOT)/scripts/pictures $(OUT) $(BIN) $(SCENE) $(final_layout) $(PASSES)

@@ -1,6 +1,7 @@
 // compose: combine effect layers into the final lightmap, fill the gutter,
 // blend UV seams, smooth, and write a half EXR plus an sRGB PNG preview.
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,7 @@
 namespace {
 
 struct Args {
-  std::string output, direct, indirect, ao, expression, seams, png, filter = "none", pixel_type = "half";
+  std::string output, direct, indirect, ao, expression, seams, png, scene_out, filter = "none", pixel_type = "half";
   int dilate = -1;  // -1: the scene's padding with --seams, else 2
   double exposure = 0.0;
   lm::compose::SeamOptions seam;
@@ -31,6 +32,18 @@ std::vector<lm::compose::Layer> read_layers(const Args& args) {
   for (const auto& [name, path] : {std::pair{"direct", args.direct}, {"indirect", args.indirect}, {"ao", args.ao}})
     if (!path.empty()) layers.push_back(lm::compose::make_layer(name, path, lm::exr::read_exr(path).image));
   return layers;
+}
+
+// The layout scene with the finished lightmap referenced from its
+// asset.extras.lightmap, by paths relative to the scene file.
+void write_scene_with_lightmap(const Args& args, lm::scene::Scene scene) {
+  const std::filesystem::path base = std::filesystem::absolute(args.scene_out).parent_path();
+  const auto relative = [&](const std::string& path) {
+    return std::filesystem::absolute(path).lexically_relative(base).generic_string();
+  };
+  scene.atlas.lightmap = relative(args.output);
+  if (!args.png.empty()) scene.atlas.preview = relative(args.png);
+  lm::scene::write_scene(args.scene_out, scene);
 }
 
 void run_compose(const Args& args) {
@@ -79,11 +92,12 @@ void run_compose(const Args& args) {
     if (const std::size_t clamped = clamp_to_half_range(image))
       lm::cli::warn(std::to_string(clamped) + " texel values above the half-float range were clamped to 65504");
   lm::exr::write_exr(args.output, image, attributes, is_half ? lm::exr::PixelType::Half : lm::exr::PixelType::Float);
-  if (args.png.empty()) return;
   try {
-    lm::exr::write_png(args.png, preview_image(image, args.exposure));
+    if (!args.png.empty()) lm::exr::write_png(args.png, preview_image(image, args.exposure));
+    if (!args.scene_out.empty()) write_scene_with_lightmap(args, scene);
   } catch (...) {
     if (args.output != "-") std::remove(args.output.c_str());  // a failed run leaves no output behind
+    if (!args.png.empty()) std::remove(args.png.c_str());
     throw;
   }
 }
@@ -120,6 +134,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"half", "float"}))
       ->capture_default_str();
   auto* png = app.add_option("--png", args.png, "8-bit sRGB preview PNG");
+  app.add_option("--scene-out", args.scene_out,
+                 "With --seams: write that scene again, referencing the final lightmap (asset.extras.lightmap)")
+      ->needs(app.get_option("--seams"));
   app.add_option("--exposure", args.exposure, "Preview exposure, EV (value x 2^EV before sRGB)")
       ->needs(png)
       ->capture_default_str();

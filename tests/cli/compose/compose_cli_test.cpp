@@ -96,7 +96,9 @@ TEST(ComposeCli, ExpressionFloatOutputAndPngPreview) {
 TEST(ComposeCli, SeamsOfAnUnwrappedCubeVanishAndDilationDefaultsToTheScenePadding) {
   const fs::path dir = test::scratch_dir();
   compose::fixture::UnwrappedCube cube = compose::fixture::unwrapped_cube();
-  cube.scene.atlas = {compose::fixture::kWidth, 4, 12.0};  // resolution, padding, texels per metre
+  cube.scene.atlas.resolution = compose::fixture::kWidth;
+  cube.scene.atlas.padding = 4;
+  cube.scene.atlas.texels_per_unit = 12.0;
   const std::string gltf = (dir / "cube.gltf").string();
   scene::write_scene(gltf, cube.scene);
   const std::string d = write_layer(dir, "direct", compose::fixture::cube_lightmap(cube));
@@ -182,19 +184,41 @@ TEST(ComposeCli, SeamsOfTheShippedCubeUnwrappedByUnwrapVanish) {
   EXPECT_LT(after, 0.05) << "before " << before;
 }
 
-TEST(ComposeCli, SameTexelsAtAnyThreadCount) {
+TEST(ComposeCli, SameBytesAtAnyThreadCount) {
   const fs::path dir = test::scratch_dir();
   compose::fixture::UnwrappedCube cube = compose::fixture::unwrapped_cube();
-  cube.scene.atlas = {compose::fixture::kWidth, 2, 12.0};
+  cube.scene.atlas.resolution = compose::fixture::kWidth;
+  cube.scene.atlas.padding = 2;
+  cube.scene.atlas.texels_per_unit = 12.0;
   const std::string gltf = (dir / "cube.gltf").string();
   scene::write_scene(gltf, cube.scene);
   const std::string d = write_layer(dir, "direct", compose::fixture::cube_lightmap(cube));
   const std::string common = "--direct " + d + " --seams " + gltf + " --filter bilinear --dilate 3 --pixel-type float";
   ASSERT_EQ(run("compose", common + " --threads 1 -o " + quoted(dir / "one.exr")).exit_code, 0);
   ASSERT_EQ(run("compose", common + " --threads 2 -o " + quoted(dir / "two.exr")).exit_code, 0);
-  const Image one = exr::read_exr((dir / "one.exr").string()).image, two = exr::read_exr((dir / "two.exr").string()).image;
-  ASSERT_EQ(one.channels.size(), two.channels.size());
-  for (std::size_t c = 0; c < one.channels.size(); ++c) EXPECT_EQ(one.channels[c].texels, two.channels[c].texels);
+  EXPECT_EQ(test::slurp(dir / "one.exr"), test::slurp(dir / "two.exr"));
+}
+
+TEST(ComposeCli, SceneOutReferencesTheFinalLightmapRelativeToTheScene) {
+  const fs::path dir = test::scratch_dir();
+  compose::fixture::UnwrappedCube cube = compose::fixture::unwrapped_cube();
+  cube.scene.atlas.resolution = compose::fixture::kWidth;
+  cube.scene.atlas.padding = 2;
+  cube.scene.atlas.texels_per_unit = 12.0;
+  const std::string gltf = (dir / "cube.gltf").string();
+  scene::write_scene(gltf, cube.scene);
+  fs::create_directories(dir / "maps");
+  const std::string d = write_layer(dir, "direct", compose::fixture::cube_lightmap(cube));
+  const test::ToolRun result = run("compose", "--direct " + d + " --seams " + gltf + " -o " + quoted(dir / "maps" / "final.exr") +
+                                            " --png " + quoted(dir / "maps" / "final.png") + " --scene-out " +
+                                            quoted(dir / "final.gltf"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const scene::Scene written = scene::read_scene((dir / "final.gltf").string());
+  EXPECT_EQ(written.atlas.lightmap, "maps/final.exr");
+  EXPECT_EQ(written.atlas.preview, "maps/final.png");
+  EXPECT_EQ(written.atlas.resolution, compose::fixture::kWidth);
+  ASSERT_EQ(written.meshes.size(), cube.scene.meshes.size());
+  EXPECT_TRUE(written.meshes[0].UV1.isApprox(cube.scene.meshes[0].UV1, 1e-6));
 }
 
 TEST(ComposeCli, MismatchedSizeIsOneLineNamingTheFileAndLeavesNoOutput) {
