@@ -25,7 +25,9 @@ UNWRAP_OPTS ?=
 BAKE_OPTS ?=
 WAVELET_OPTS ?=
 RELAX_OPTS ?=
-REMAP_OPTS ?=
+# Refinement follows strongly curved warps with many new triangles (it grew the
+# demo from 1.3k to 700k); damping keeps the triangles and is the default here.
+REMAP_OPTS ?= --no-refine
 COMPOSE_OPTS ?=
 
 COMMON := --quiet --threads $(THREADS)

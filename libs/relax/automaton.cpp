@@ -14,6 +14,7 @@ namespace {
 // rounding the nodes to the float a warp EXR stores, and its area stays in
 // bounds (or at least does not move further out of them).
 constexpr double kSafeMargin = 1e-3;  // smallest corner altitude, in rest cell sides
+constexpr double kMinRigidWidth = 0.85;  // least gutter width, in rest cell sides (validate.cpp asks 0.75)
 
 double harmonic(double a, double b) { return 2.0 * a * b / (a + b); }
 
@@ -41,6 +42,20 @@ bool Automaton::cell_passes(const Shape& s, std::size_t c) const {
   if (!(s.corner > 0.0) || !(s.safe > margin)) return false;
   if (s.area < p_.min_area && s.area < L_.area[c]) return false;
   if (s.area > p_.max_area && s.area > L_.area[c]) return false;
+  return keeps_gutter_width(s, c);
+}
+
+// Gutter cells keep the width bilinear filtering needs: no move may squeeze
+// a rigid cell across its chart below kMinRigidWidth of a nominal cell side
+// (a cell that starts narrower may only widen). The springs alone cannot
+// promise this where a row's charts want more room than the row has.
+bool Automaton::keeps_gutter_width(const Shape& s, std::size_t c) const {
+  if (!L_.rigid_h[c] && !L_.rigid_v[c]) return true;
+  const double least = kMinRigidWidth * std::sqrt(L_.nominal_area);
+  const int i = int(c % std::size_t(L_.W)), j = int(c / std::size_t(L_.W));
+  const Shape now = cell_shape(L_, L_.x, L_.y, i, j);
+  if (L_.rigid_h[c] && s.width_h < least && s.width_h < now.width_h) return false;
+  if (L_.rigid_v[c] && s.width_v < least && s.width_v < now.width_v) return false;
   return true;
 }
 

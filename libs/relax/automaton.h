@@ -58,6 +58,7 @@ class Automaton {
   void cell_pass(StepStats& stats);
   bool node_processed(int i, int j) const;
   bool cell_passes(const Shape& s, std::size_t c) const;
+  bool keeps_gutter_width(const Shape& s, std::size_t c) const;
   bool cell_processed(int i, int j) const;
 
   Lattice& L_;
