@@ -23,7 +23,9 @@ EFFECTS ?= direct
 THREADS ?= 0
 UNWRAP_OPTS ?=
 BAKE_OPTS ?=
-WAVELET_OPTS ?=
+# gamma < 1 lifts the weak transition energy of penumbrae and shadow tails; on
+# the demo it took the density gain at transitions from 1.03x to 1.12x.
+WAVELET_OPTS ?= --gamma 0.5
 RELAX_OPTS ?=
 # Refinement follows strongly curved warps with many new triangles (it grew the
 # demo from 1.3k to 700k); damping keeps the triangles and is the default here.
