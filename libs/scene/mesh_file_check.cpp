@@ -144,4 +144,64 @@ void check_off_file(const std::string& path, const std::string& bytes) {
   non_finite.check(path);
 }
 
+namespace {
+
+bool is_ply_type(const std::string& type) {
+  static const char* types[] = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+                                "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+  for (const char* known : types)
+    if (type == known) return true;
+  return false;
+}
+
+void check_ply_header_line(const std::string& path, long number, const std::string& line, std::size_t file_size) {
+  std::istringstream words(line);
+  std::string keyword;
+  words >> keyword;
+  if (keyword == "comment" || keyword == "obj_info") return;
+  if (keyword == "element") {
+    std::string name, count;
+    words >> name >> count;
+    char* end = nullptr;
+    const unsigned long long n = std::strtoull(count.c_str(), &end, 10);
+    if (name.empty() || count.empty() || *end != '\0' || count[0] == '-')
+      fail_line(path, number, "malformed PLY element \"" + line + "\"");
+    if (n > file_size) fail_line(path, number, "PLY element " + name + " has more entries than the file has bytes");
+    return;
+  }
+  if (keyword == "property") {
+    std::string type, name;
+    words >> type;
+    if (type == "list") {
+      std::string count_type, item_type;
+      words >> count_type >> item_type >> name;
+      if (!is_ply_type(count_type) || !is_ply_type(item_type) || name.empty())
+        fail_line(path, number, "malformed PLY list property \"" + line + "\"");
+      return;
+    }
+    words >> name;
+    if (!is_ply_type(type) || name.empty()) fail_line(path, number, "malformed PLY property \"" + line + "\"");
+    return;
+  }
+  fail_line(path, number, "unknown PLY header line \"" + line + "\"");
+}
+
+}  // namespace
+
+void check_ply_header(const std::string& path, const std::string& bytes) {
+  std::istringstream in(bytes);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) throw Error(path, "not a PLY file");
+  if (!std::getline(in, line) ||
+      (line.rfind("format ascii 1.0", 0) != 0 && line.rfind("format binary_little_endian 1.0", 0) != 0 &&
+       line.rfind("format binary_big_endian 1.0", 0) != 0))
+    fail_line(path, 2, "unknown PLY format line");
+  for (long number = 3; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line == "end_header") return;
+    check_ply_header_line(path, number, line, bytes.size());
+  }
+  throw Error(path, "PLY header has no end_header");
+}
+
 }  // namespace lm::scene

@@ -19,4 +19,10 @@ void check_obj_file(const std::string& path, const std::string& bytes);
 /// lines); binary OFF is left to OpenMesh.
 void check_off_file(const std::string& path, const std::string& bytes);
 
+/// The header of a PLY file (ASCII or binary): "ply", a known format line,
+/// then only comment, obj_info, element and property lines of known types up
+/// to end_header; element counts that fit in the file (every entry takes at
+/// least one byte). OpenMesh's PLY reader loops on a malformed header.
+void check_ply_header(const std::string& path, const std::string& bytes);
+
 }  // namespace lm::scene

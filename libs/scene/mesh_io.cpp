@@ -100,6 +100,7 @@ Scene read_openmesh_file(const std::string& path) {
   const std::string ext = lower_extension(path);
   if (ext == ".obj") check_obj_file(path, read_file_bytes(path));
   if (ext == ".off") check_off_file(path, read_file_bytes(path));
+  if (ext == ".ply") check_ply_header(path, read_file_bytes(path));
   PolyMesh poly;
   poly.request_vertex_normals();
   poly.request_vertex_texcoords2D();

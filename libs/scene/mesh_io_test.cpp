@@ -160,6 +160,15 @@ TEST_F(MeshIo, BadMeshFilesThrowNamingTheFile) {
   expect_error("index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "vertex index 3 out of range");
   expect_error("cut.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", "ends after 2 of 3 vertices");
   expect_error("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "NaN positions");
+  // OpenMesh's PLY reader loops on these headers (found by scripts/fuzz).
+  const std::string body = "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  expect_error("element.ply", "ply\nformat ascii 1.0\nelement vertexy list uchar int vertex_indices\n" + body,
+               "line 3: malformed PLY element");
+  expect_error("huge.ply", "ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\n" + body,
+               "more entries than the file has bytes");
+  expect_error("type.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty quaternion x\n" + body,
+               "malformed PLY property");
+  expect_error("open.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", "no end_header");
   std::ofstream(dir / "empty.off") << "OFF\n0 0 0\n";
   EXPECT_THROW((void)read_scene((dir / "empty.off").string()), lm::Error);
   EXPECT_THROW((void)read_scene((dir / "scene.xyz").string()), lm::Error);
