@@ -154,7 +154,8 @@ bool is_ply_type(const std::string& type) {
   return false;
 }
 
-void check_ply_header_line(const std::string& path, long number, const std::string& line, std::size_t file_size) {
+void check_ply_header_line(const std::string& path, long number, const std::string& line, std::size_t file_size,
+                           bool& after_element) {
   std::istringstream words(line);
   std::string keyword;
   words >> keyword;
@@ -167,9 +168,11 @@ void check_ply_header_line(const std::string& path, long number, const std::stri
     if (name.empty() || count.empty() || *end != '\0' || count[0] == '-')
       fail_line(path, number, "malformed PLY element \"" + line + "\"");
     if (n > file_size) fail_line(path, number, "PLY element " + name + " has more entries than the file has bytes");
+    after_element = true;
     return;
   }
   if (keyword == "property") {
+    if (!after_element) fail_line(path, number, "PLY property before any element");
     std::string type, name;
     words >> type;
     if (type == "list") {
@@ -192,14 +195,18 @@ void check_ply_header(const std::string& path, const std::string& bytes) {
   std::istringstream in(bytes);
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) throw Error(path, "not a PLY file");
-  if (!std::getline(in, line) ||
-      (line.rfind("format ascii 1.0", 0) != 0 && line.rfind("format binary_little_endian 1.0", 0) != 0 &&
-       line.rfind("format binary_big_endian 1.0", 0) != 0))
-    fail_line(path, 2, "unknown PLY format line");
-  for (long number = 3; std::getline(in, line); ++number) {
+  auto next_line = [&] {
+    if (!std::getline(in, line)) return false;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+  };
+  if (!next_line() || (line != "format ascii 1.0" && line != "format binary_little_endian 1.0" &&
+                       line != "format binary_big_endian 1.0"))
+    fail_line(path, 2, "unknown PLY format line");
+  bool after_element = false;
+  for (long number = 3; next_line(); ++number) {
     if (line == "end_header") return;
-    check_ply_header_line(path, number, line, bytes.size());
+    check_ply_header_line(path, number, line, bytes.size(), after_element);
   }
   throw Error(path, "PLY header has no end_header");
 }

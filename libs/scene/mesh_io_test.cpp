@@ -169,6 +169,9 @@ TEST_F(MeshIo, BadMeshFilesThrowNamingTheFile) {
   expect_error("type.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty quaternion x\n" + body,
                "malformed PLY property");
   expect_error("open.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", "no end_header");
+  expect_error("orphan.ply", "ply\nformat ascii 1.0 junk vertex 3\nproperty float x\n" + body, "unknown PLY format line");
+  expect_error("property.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 3\n" + body,
+               "property before any element");
   std::ofstream(dir / "empty.off") << "OFF\n0 0 0\n";
   EXPECT_THROW((void)read_scene((dir / "empty.off").string()), lm::Error);
   EXPECT_THROW((void)read_scene((dir / "scene.xyz").string()), lm::Error);
