@@ -161,11 +161,11 @@ void check_ply_header_line(const std::string& path, long number, const std::stri
   words >> keyword;
   if (keyword == "comment" || keyword == "obj_info") return;
   if (keyword == "element") {
-    std::string name, count;
+    std::string name, count, extra;
     words >> name >> count;
     char* end = nullptr;
     const unsigned long long n = std::strtoull(count.c_str(), &end, 10);
-    if (name.empty() || count.empty() || *end != '\0' || count[0] == '-')
+    if (name.empty() || count.empty() || end != count.c_str() + count.size() || count[0] == '-' || (words >> extra))
       fail_line(path, number, "malformed PLY element \"" + line + "\"");
     if (n > file_size) fail_line(path, number, "PLY element " + name + " has more entries than the file has bytes");
     after_element = true;
@@ -206,6 +206,7 @@ void check_ply_header(const std::string& path, const std::string& bytes) {
   bool after_element = false;
   for (long number = 3; next_line(); ++number) {
     if (line == "end_header") return;
+    if (line.find('\0') != std::string::npos) fail_line(path, number, "NUL byte in the PLY header");
     check_ply_header_line(path, number, line, bytes.size(), after_element);
   }
   throw Error(path, "PLY header has no end_header");

@@ -169,6 +169,8 @@ TEST_F(MeshIo, BadMeshFilesThrowNamingTheFile) {
   expect_error("type.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty quaternion x\n" + body,
                "malformed PLY property");
   expect_error("open.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", "no end_header");
+  expect_error("nul.ply", std::string("ply\nformat ascii 1.0\nelement vertex \0\0\x03har int x\n", 49) + body,
+               "NUL byte in the PLY header");
   expect_error("orphan.ply", "ply\nformat ascii 1.0 junk vertex 3\nproperty float x\n" + body, "unknown PLY format line");
   expect_error("property.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 3\n" + body,
                "property before any element");
