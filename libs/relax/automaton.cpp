@@ -119,30 +119,27 @@ bool Automaton::cell_processed(int i, int j) const {
   return processed_[std::size_t(j / tile_) * std::size_t(tw_) + std::size_t(i / tile_)];
 }
 
+void Automaton::grow_by_one_tile(const std::vector<std::uint8_t>& from, std::vector<std::uint8_t>& to, bool all) const {
+  for (int tj = 0; tj < th_; ++tj)
+    for (int ti = 0; ti < tw_; ++ti) {
+      bool on = all;
+      for (int dj = -1; dj <= 1 && !on; ++dj)
+        for (int di = -1; di <= 1 && !on; ++di) {
+          const int a = ti + di, b = tj + dj;
+          if (a >= 0 && b >= 0 && a < tw_ && b < th_) on = from[std::size_t(b) * std::size_t(tw_) + std::size_t(a)];
+        }
+      to[std::size_t(tj) * std::size_t(tw_) + std::size_t(ti)] = on;
+    }
+}
+
 StepStats Automaton::step(bool full) {
   const std::size_t tiles = processed_.size();
   std::size_t count = 0;
-  for (int tj = 0; tj < th_; ++tj)
-    for (int ti = 0; ti < tw_; ++ti) {
-      bool on = full;
-      for (int dj = -1; dj <= 1 && !on; ++dj)
-        for (int di = -1; di <= 1 && !on; ++di) {
-          const int a = ti + di, b = tj + dj;
-          if (a >= 0 && b >= 0 && a < tw_ && b < th_) on = active_[std::size_t(b) * std::size_t(tw_) + std::size_t(a)];
-        }
-      processed_[std::size_t(tj) * std::size_t(tw_) + std::size_t(ti)] = on;
-      count += on;
-    }
-  for (int tj = 0; tj < th_; ++tj)
-    for (int ti = 0; ti < tw_; ++ti) {
-      bool on = false;
-      for (int dj = -1; dj <= 1 && !on; ++dj)
-        for (int di = -1; di <= 1 && !on; ++di) {
-          const int a = ti + di, b = tj + dj;
-          if (a >= 0 && b >= 0 && a < tw_ && b < th_) on = processed_[std::size_t(b) * std::size_t(tw_) + std::size_t(a)];
-        }
-      touched_[std::size_t(tj) * std::size_t(tw_) + std::size_t(ti)] = on;
-    }
+  // A tile steps when it or a neighbouring tile moved (energy and nodes cross
+  // tile borders); shapes are recomputed one tile further out.
+  grow_by_one_tile(active_, processed_, full);
+  for (const std::uint8_t on : processed_) count += on;
+  grow_by_one_tile(processed_, touched_, false);
   processed_fraction_ = double(count) / double(tiles);
   all_ = count == tiles;
   if (stale_ && !all_) {

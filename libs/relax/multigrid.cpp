@@ -77,6 +77,23 @@ void for_each_weight(const Lattice& f, const Lattice& c, int i, int j, F&& f_of)
   f_of(c.node(I + 1, J + 1), tx * ty);
 }
 
+// Restriction: a fine node field summed onto the coarse nodes with the
+// prolongation's weights (its transpose), zero where a coarse node is held.
+void restrict_to_coarse(const Lattice& L, const Lattice& C, const std::vector<double>& x, const std::vector<double>& y,
+                        std::vector<double>& cx, std::vector<double>& cy) {
+  cx.assign(C.nodes(), 0.0);
+  cy.assign(C.nodes(), 0.0);
+  for (int j = 0; j <= L.H; ++j)
+    for (int i = 0; i <= L.W; ++i) {
+      const std::size_t n = L.node(i, j);
+      for_each_weight(L, C, i, j, [&](std::size_t m, double w) { cx[m] += w * x[n], cy[m] += w * y[n]; });
+    }
+  for (std::size_t m = 0; m < C.nodes(); ++m) {
+    if (C.kind[m] & kHoldX) cx[m] = 0.0;
+    if (C.kind[m] & kHoldY) cy[m] = 0.0;
+  }
+}
+
 void vcycle(const std::vector<Lattice>& levels, std::size_t k, const std::vector<double>& rx,
             const std::vector<double>& ry, std::vector<double>& ex, std::vector<double>& ey) {
   const Lattice& L = levels[k];
@@ -90,16 +107,8 @@ void vcycle(const std::vector<Lattice>& levels, std::size_t k, const std::vector
   std::vector<double> ox, oy;
   error_residual(L, rx, ry, ex, ey, ox, oy);
   const Lattice& C = levels[k + 1];
-  std::vector<double> cx(C.nodes(), 0.0), cy(C.nodes(), 0.0);
-  for (int j = 0; j <= L.H; ++j)
-    for (int i = 0; i <= L.W; ++i) {
-      const std::size_t n = L.node(i, j);
-      for_each_weight(L, C, i, j, [&](std::size_t m, double w) { cx[m] += w * ox[n], cy[m] += w * oy[n]; });
-    }
-  for (std::size_t m = 0; m < C.nodes(); ++m) {
-    if (C.kind[m] & kHoldX) cx[m] = 0.0;
-    if (C.kind[m] & kHoldY) cy[m] = 0.0;
-  }
+  std::vector<double> cx, cy;
+  restrict_to_coarse(L, C, ox, oy, cx, cy);
   std::vector<double> fx, fy;
   vcycle(levels, k + 1, cx, cy, fx, fy);
   tbb::parallel_for(0, L.H + 1, [&](int j) {
@@ -177,16 +186,8 @@ void coarse_correction(const std::vector<Lattice>& levels, std::size_t level, co
                        const std::vector<double>& ry, std::vector<double>& dx, std::vector<double>& dy) {
   const Lattice& L = levels[level];
   const Lattice& C = levels[level + 1];
-  std::vector<double> cx(C.nodes(), 0.0), cy(C.nodes(), 0.0);
-  for (int j = 0; j <= L.H; ++j)
-    for (int i = 0; i <= L.W; ++i) {
-      const std::size_t n = L.node(i, j);
-      for_each_weight(L, C, i, j, [&](std::size_t m, double w) { cx[m] += w * rx[n], cy[m] += w * ry[n]; });
-    }
-  for (std::size_t m = 0; m < C.nodes(); ++m) {
-    if (C.kind[m] & kHoldX) cx[m] = 0.0;
-    if (C.kind[m] & kHoldY) cy[m] = 0.0;
-  }
+  std::vector<double> cx, cy;
+  restrict_to_coarse(L, C, rx, ry, cx, cy);
   std::vector<double> fx, fy;
   vcycle(levels, level + 1, cx, cy, fx, fy);
   dx.assign(L.nodes(), 0.0);
