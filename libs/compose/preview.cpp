@@ -8,14 +8,7 @@
 namespace lm::compose {
 
 Image preview_image(const Image& lightmap, double exposure_ev) {
-  const double scale = std::exp2(exposure_ev);
-  Image out(lightmap.width, lightmap.height, {"R", "G", "B"});
-  for (int c = 0; c < 3; ++c) {
-    const std::vector<float>& in = lightmap.channel(out.channels[std::size_t(c)].name).texels;
-    std::vector<float>& texels = out.channels[std::size_t(c)].texels;
-    for (std::size_t i = 0; i < in.size(); ++i) texels[i] = exr::srgb_encode(float(in[i] * scale));
-  }
-  return out;
+  return exr::srgb_picture(lightmap, std::exp2(exposure_ev));
 }
 
 std::size_t clamp_to_half_range(Image& image) {

@@ -80,6 +80,15 @@ Image read_png(const std::string& path) {
   return image;
 }
 
+Image srgb_picture(const Image& linear, double scale) {
+  Image picture(linear.width, linear.height, {"R", "G", "B"});
+  for (Channel& out : picture.channels) {
+    const std::vector<float>& in = linear.channel(out.name).texels;
+    for (std::size_t i = 0; i < in.size(); ++i) out.texels[i] = srgb_encode(float(in[i] * scale));
+  }
+  return picture;
+}
+
 float srgb_encode(float linear) {
   const float v = std::clamp(linear, 0.0f, 1.0f);
   return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;

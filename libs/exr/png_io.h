@@ -16,6 +16,11 @@ void write_png(const std::string& path, const Image& image);
 /// Reads an 8-bit PNG as R, G, B, A channels in [0, 1]; throws lm::Error naming the file.
 Image read_png(const std::string& path);
 
+/// A display picture: R, G, B of `linear` times `scale`, sRGB-encoded and
+/// clamped to [0, 1]; other channels are dropped. Throws lm::Error when R, G
+/// or B is missing.
+Image srgb_picture(const Image& linear, double scale);
+
 /// The sRGB transfer function (IEC 61966-2-1) of a linear value, clamped to [0, 1].
 float srgb_encode(float linear);
 

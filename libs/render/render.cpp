@@ -8,7 +8,6 @@
 
 #include "core/bilinear.h"
 #include "core/error.h"
-#include "exr/png_io.h"
 #include "trace/trace_scene.h"
 
 namespace lm::render {
@@ -106,14 +105,6 @@ double auto_exposure_scale(const Image& radiance, double ev) {
   const std::size_t k = std::min(luminance.size() - 1, std::size_t(0.99 * double(luminance.size())));
   std::nth_element(luminance.begin(), luminance.begin() + std::ptrdiff_t(k), luminance.end());
   return 0.9 / double(luminance[k]) * std::exp2(ev);
-}
-
-Image tone_map(const Image& radiance, double scale) {
-  Image display(radiance.width, radiance.height, {"R", "G", "B"});
-  for (int c = 0; c < 3; ++c)
-    for (std::size_t i = 0; i < radiance.texel_count(); ++i)
-      display.channels[std::size_t(c)].texels[i] = exr::srgb_encode(float(radiance.channels[std::size_t(c)].texels[i] * scale));
-  return display;
 }
 
 Image side_by_side(const Image& left, const Image& right, int gap) {

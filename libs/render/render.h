@@ -23,11 +23,8 @@ Image render_radiance(const scene::Scene& scene, const Image& lightmap, const Ca
                       const RenderOptions& options = {});
 
 /// The scale that maps the 99th percentile of luminance to 0.9, times 2^ev
-/// (so two pictures tone-mapped with one scale compare honestly).
+/// (so two pictures tone-mapped with one scale, by exr::srgb_picture, compare honestly).
 double auto_exposure_scale(const Image& radiance, double ev = 0.0);
-
-/// Display image: radiance × scale, sRGB-encoded, in [0, 1].
-Image tone_map(const Image& radiance, double scale);
 
 /// `left` and `right` next to each other with a `gap`-pixel black bar.
 Image side_by_side(const Image& left, const Image& right, int gap = 8);

@@ -67,12 +67,12 @@ void run_preview(const PreviewOptions& o) {
   lm::render::Camera camera;
   const lm::Image left = view_of(o.scene_path, o.lightmap_path, nullptr, o, &camera);
   const double scale = lm::render::auto_exposure_scale(left, o.exposure);
-  lm::Image picture = lm::render::tone_map(left, scale);
+  lm::Image picture = lm::exr::srgb_picture(left, scale);
   if (!o.compare_scene.empty()) {
     if (o.compare_lightmap.empty()) throw lm::Error(o.compare_scene, "--compare needs --compare-lightmap");
     // One camera and one exposure for both, so the two layouts compare honestly.
     const lm::Image right = view_of(o.compare_scene, o.compare_lightmap, &camera, o, nullptr);
-    picture = lm::render::side_by_side(picture, lm::render::tone_map(right, scale));
+    picture = lm::render::side_by_side(picture, lm::exr::srgb_picture(right, scale));
   }
   lm::exr::write_png(o.output, picture);
 }
