@@ -1,6 +1,7 @@
 #include "relax/automaton.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <tbb/parallel_for.h>
@@ -50,15 +51,18 @@ bool Automaton::cell_passes(const Shape& s, std::size_t c) const {
 // (a cell that starts narrower may only widen). The springs alone cannot
 // promise this where a row's charts want more room than the row has.
 bool Automaton::keeps_gutter_width(const Shape& s, std::size_t c) const {
-  if (!L_.rigid_h[c] && !L_.rigid_v[c]) return true;
   const double least = kMinRigidWidth * std::sqrt(L_.nominal_area);
+  const bool narrow_h = L_.rigid_h[c] && s.width_h < least, narrow_v = L_.rigid_v[c] && s.width_v < least;
+  if (!narrow_h && !narrow_v) return true;
+  // Narrow, but a cell that starts narrower may still widen.
   const int i = int(c % std::size_t(L_.W)), j = int(c / std::size_t(L_.W));
   const Shape now = cell_shape(L_, L_.x, L_.y, i, j);
-  if (L_.rigid_h[c] && s.width_h < least && s.width_h < now.width_h) return false;
-  if (L_.rigid_v[c] && s.width_v < least && s.width_v < now.width_v) return false;
-  return true;
+  return !(narrow_h && s.width_h < now.width_h) && !(narrow_v && s.width_v < now.width_v);
 }
 
+// The first s of 1, 1/2, ..., 2^-12 at which every cell passes. Cells that
+// failed at a larger s are tried first, on their own nodes only, so that a
+// full pass over the lattice is made only for an s they all pass.
 double Automaton::displace(const std::vector<double>& dx, const std::vector<double>& dy) {
   Lattice& L = L_;
   if (stale_) {
@@ -66,38 +70,40 @@ double Automaton::displace(const std::vector<double>& dx, const std::vector<doub
     stale_ = false;
   }
   const int W = L.W, H = L.H;
+  auto place = [&](std::size_t n, double s) {
+    nx_[n] = (L.kind[n] & kHoldX) ? L.x[n] : std::clamp(L.x[n] + s * dx[n], L.x0, L.x1);
+    ny_[n] = (L.kind[n] & kHoldY) ? L.y[n] : std::clamp(L.y[n] + s * dy[n], L.y0, L.y1);
+  };
+  auto corners = [&](std::size_t c) {
+    const int i = int(c % std::size_t(W)), j = int(c / std::size_t(W));
+    return std::array<std::size_t, 4>{L.node(i, j), L.node(i + 1, j), L.node(i + 1, j + 1), L.node(i, j + 1)};
+  };
+  auto passes = [&](std::size_t c) {
+    const Shape sh = cell_shape(L, nx_, ny_, int(c % std::size_t(W)), int(c / std::size_t(W)));
+    na_[c] = sh.area;
+    ns_[c] = sh.safe;
+    return cell_passes(sh, c);
+  };
+  std::vector<std::size_t> suspects;
   for (int halvings = 0; halvings <= 12; ++halvings) {
     const double s = std::ldexp(1.0, -halvings);
+    const bool suspect_fails = std::any_of(suspects.begin(), suspects.end(), [&](std::size_t c) {
+      for (const std::size_t n : corners(c)) place(n, s);
+      return !passes(c);
+    });
+    if (suspect_fails) continue;
     tbb::parallel_for(0, H + 1, [&](int j) {
-      for (int i = 0; i <= W; ++i) {
-        const std::size_t n = L.node(i, j);
-        nx_[n] = (L.kind[n] & kHoldX) ? L.x[n] : std::clamp(L.x[n] + s * dx[n], L.x0, L.x1);
-        ny_[n] = (L.kind[n] & kHoldY) ? L.y[n] : std::clamp(L.y[n] + s * dy[n], L.y0, L.y1);
-      }
+      for (int i = 0; i <= W; ++i) place(L.node(i, j), s);
     });
-    std::vector<std::uint8_t> row_ok(std::size_t(H), 1);
+    std::vector<std::vector<std::size_t>> failed_rows(static_cast<std::size_t>(H));
     tbb::parallel_for(0, H, [&](int j) {
-      for (int i = 0; i < W; ++i) {
-        const Shape sh = cell_shape(L, nx_, ny_, i, j);
-        na_[L.cell(i, j)] = sh.area;
-        ns_[L.cell(i, j)] = sh.safe;
-        if (!cell_passes(sh, L.cell(i, j))) row_ok[std::size_t(j)] = 0;
-      }
+      for (int i = 0; i < W; ++i)
+        if (!passes(L.cell(i, j))) failed_rows[std::size_t(j)].push_back(L.cell(i, j));
     });
-    if (std::all_of(row_ok.begin(), row_ok.end(), [](std::uint8_t v) { return v != 0; })) {
-      // Tiles the displacement moved by more than a quarter of the
-      // tolerance become active; the others stay as they were.
-      for (std::size_t t = 0; t < active_.size(); ++t) {
-        const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
-        const int i_end = ti == tw_ - 1 ? W + 1 : (ti + 1) * tile_, j_end = tj == th_ - 1 ? H + 1 : (tj + 1) * tile_;
-        double move = 0.0;
-        for (int j = tj * tile_; j < j_end; ++j)
-          for (int i = ti * tile_; i < i_end; ++i) {
-            const std::size_t n = L.node(i, j);
-            move = std::max({move, std::abs(nx_[n] - L.x[n]), std::abs(ny_[n] - L.y[n])});
-          }
-        if (move > 0.25 * p_.tolerance) active_[t] = 1;
-      }
+    suspects.clear();
+    for (const auto& row : failed_rows) suspects.insert(suspects.end(), row.begin(), row.end());
+    if (suspects.empty()) {
+      mark_moved_tiles();
       L.x = nx_;
       L.y = ny_;
       L.area = na_;
@@ -108,6 +114,23 @@ double Automaton::displace(const std::vector<double>& dx, const std::vector<doub
   nx_ = L.x;
   ny_ = L.y;
   return 0.0;
+}
+
+// Tiles that the nodes in the second buffer moved by more than a quarter of
+// the tolerance become active; the others stay as they were.
+void Automaton::mark_moved_tiles() {
+  const Lattice& L = L_;
+  for (std::size_t t = 0; t < active_.size(); ++t) {
+    const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
+    const int i_end = ti == tw_ - 1 ? L.W + 1 : (ti + 1) * tile_, j_end = tj == th_ - 1 ? L.H + 1 : (tj + 1) * tile_;
+    double move = 0.0;
+    for (int j = tj * tile_; j < j_end; ++j)
+      for (int i = ti * tile_; i < i_end; ++i) {
+        const std::size_t n = L.node(i, j);
+        move = std::max({move, std::abs(nx_[n] - L.x[n]), std::abs(ny_[n] - L.y[n])});
+      }
+    if (move > 0.25 * p_.tolerance) active_[t] = 1;
+  }
 }
 
 bool Automaton::node_processed(int i, int j) const {

@@ -59,6 +59,7 @@ class Automaton {
   bool node_processed(int i, int j) const;
   bool cell_passes(const Shape& s, std::size_t c) const;
   bool keeps_gutter_width(const Shape& s, std::size_t c) const;
+  void mark_moved_tiles();
   /// `to` marks every tile of `from` and its 8 neighbours (every tile when `all`).
   void grow_by_one_tile(const std::vector<std::uint8_t>& from, std::vector<std::uint8_t>& to, bool all) const;
   bool cell_processed(int i, int j) const;
