@@ -46,6 +46,10 @@ struct Runner {
   double reference = 1.0;  // density shown white in frames
   int steps = 0;
 
+  // A coarse level only gives the next finer one its start, so it settles to
+  // the same fraction of its own cell size as the finest level does of a texel.
+  double tolerance(const Lattice& L) const { return o.tolerance * std::sqrt(L.nominal_area); }
+
   detail::StepParams params(const Lattice& L) const {
     detail::StepParams p;
     p.transfer = o.transfer;
@@ -53,7 +57,7 @@ struct Runner {
     p.min_area = o.min_scale * L.nominal_area;
     p.max_area = o.max_scale * L.nominal_area;
     p.epsilon = o.epsilon;
-    p.tolerance = o.tolerance;
+    p.tolerance = tolerance(L);
     return p;
   }
 
@@ -88,7 +92,7 @@ struct Runner {
         after_step(L);
         if (full) last = s;
       }
-      if (last.residual < o.epsilon && last.move < o.tolerance) {
+      if (last.residual < o.epsilon && last.move < tolerance(L)) {
         converged = true;
         break;
       }
@@ -110,7 +114,7 @@ struct Runner {
       after_step(L);
       if (full) {
         last = s;
-        if (s.residual < o.epsilon && s.move < o.tolerance) {
+        if (s.residual < o.epsilon && s.move < tolerance(L)) {
           converged = true;
           break;
         }
