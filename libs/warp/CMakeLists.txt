@@ -1,4 +1,4 @@
-add_library(lm_warp warp_grid.cpp refine.cpp remap.cpp)
+add_library(lm_warp warp_grid.cpp refine.cpp damping.cpp remap.cpp)
 add_library(lm::warp ALIAS lm_warp)
 target_link_libraries(lm_warp PUBLIC lm::core lm::scene lm::check
                       PRIVATE lm::exr CGAL::CGAL TBB::tbb nlohmann_json::nlohmann_json lm_warnings)

@@ -117,6 +117,10 @@ bool is_bent(const WarpGrid& warp, const Vec2& a, const Vec2& b, const Vec2& c, 
          edge_departure(warp, c, a) > limit || interior_departure(warp, a, b, c) > limit;
 }
 
+double longest_edge_texels(const WarpGrid& warp, const Vec2& a, const Vec2& b, const Vec2& c) {
+  return std::max({texel_length(warp, b - a), texel_length(warp, c - b), texel_length(warp, a - c)});
+}
+
 RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, const RefineOptions& options,
                              const std::vector<int>& forced) {
   RefineResult result;
@@ -126,7 +130,8 @@ RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, cons
   std::vector<char> needs(std::size_t(F.rows()), 0);
   tbb::parallel_for(Eigen::Index(0), F.rows(), [&](Eigen::Index f) {
     const Vec2 a = UV.row(F(f, 0)).transpose(), b = UV.row(F(f, 1)).transpose(), c = UV.row(F(f, 2)).transpose();
-    needs[std::size_t(f)] = is_bent(warp, a, b, c, options.tolerance);
+    needs[std::size_t(f)] =
+        longest_edge_texels(warp, a, b, c) >= options.min_edge_texels && is_bent(warp, a, b, c, options.tolerance);
   });
   if (forced.empty() && std::find(needs.begin(), needs.end(), 1) == needs.end()) {
     result.mesh = mesh;
@@ -143,19 +148,23 @@ RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, cons
   for (int f : forced) {
     for (const auto h : m.fh_range(m.face_handle(f))) forced_edges[std::size_t(m.edge_handle(h).idx())] = 1;
   }
-  for (int round = 0; round < options.max_rounds && m.n_faces() <= options.max_triangles; ++round) {
-    std::vector<char> split = round == 0 ? forced_edges : std::vector<char>(m.n_edges(), 0);
-    std::vector<char> bent(m.n_faces(), 0);
-    tbb::parallel_for(std::size_t(0), m.n_edges(), [&](std::size_t e) {
-      const auto h = m.halfedge_handle(m.edge_handle(int(e)), 0);
-      split[e] |= edge_departure(warp, texcoord(m, m.from_vertex_handle(h)), texcoord(m, m.to_vertex_handle(h))) >
-                 options.tolerance;
-    });
+  for (int round = 0; round < options.max_rounds && m.n_faces() < options.max_triangles; ++round) {
     // Texel-space length of every edge, and the longest edge of every face.
     std::vector<double> length(m.n_edges());
     tbb::parallel_for(std::size_t(0), m.n_edges(), [&](std::size_t e) {
       const auto h = m.halfedge_handle(m.edge_handle(int(e)), 0);
       length[e] = texel_length(warp, texcoord(m, m.to_vertex_handle(h)) - texcoord(m, m.from_vertex_handle(h)));
+    });
+    std::vector<char> split = round == 0 ? forced_edges : std::vector<char>(m.n_edges(), 0);
+    std::vector<char> bent(m.n_faces(), 0);
+    tbb::parallel_for(std::size_t(0), m.n_edges(), [&](std::size_t e) {
+      if (length[e] < options.min_edge_texels) {
+        split[e] = 0;
+        return;
+      }
+      const auto h = m.halfedge_handle(m.edge_handle(int(e)), 0);
+      split[e] |= edge_departure(warp, texcoord(m, m.from_vertex_handle(h)), texcoord(m, m.to_vertex_handle(h))) >
+                 options.tolerance;
     });
     std::vector<int> longest(m.n_faces());
     tbb::parallel_for(std::size_t(0), m.n_faces(), [&](std::size_t f) {
@@ -171,7 +180,8 @@ RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, cons
     });
     // A triangle bent inside (or turned over) splits its longest edge.
     tbb::parallel_for(std::size_t(0), m.n_faces(), [&](std::size_t f) {
-      if (split[std::size_t(longest[f])]) return;
+      const auto e = std::size_t(longest[f]);
+      if (split[e] || length[e] < options.min_edge_texels) return;
       Vec2 p[3];
       int k = 0;
       for (const auto v : m.fv_range(m.face_handle(int(f)))) p[k++] = texcoord(m, v);
@@ -202,6 +212,8 @@ RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, cons
     }
     std::stable_sort(order.begin(), order.end(),
                      [&](int x, int y) { return length[std::size_t(x)] > length[std::size_t(y)]; });
+    // A split adds at most two triangles; the longest edges go first.
+    order.resize(std::min(order.size(), (options.max_triangles - m.n_faces()) / 2));
     std::size_t splits = 0;
     for (const int e : order) {
       const auto eh = m.edge_handle(e);

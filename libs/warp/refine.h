@@ -17,10 +17,20 @@
 
 namespace lm::warp {
 
+/// Default of RefineOptions::min_edge_texels.
+inline constexpr double kMinEdgeTexels = 1.0;
+
 struct RefineOptions {
   double tolerance = 0.5;  ///< texels (Chebyshev) the linear image may depart from the warp
+  /// Edges shorter than this (texels, old layout) are never split: a
+  /// triangle smaller than a texel spans at most a few cells, where the
+  /// bilinear warp bends it by a small part of a texel already. This is what
+  /// bounds the refinement (about 8 triangles per texel at most).
+  double min_edge_texels = kMinEdgeTexels;
   int max_rounds = 16;     ///< rounds of edge splits; each halves the edges it splits
-  std::size_t max_triangles = std::size_t(1) << 26;  ///< no further round past this many
+  /// Triangle budget: splits stop (longest edges first) before the mesh
+  /// passes this many triangles.
+  std::size_t max_triangles = std::size_t(1) << 26;
 };
 
 /// A triangle is also split where the warp departs from it by more than this
@@ -49,11 +59,17 @@ double interior_departure(const WarpGrid& warp, const Eigen::Vector2d& a, const 
 bool is_bent(const WarpGrid& warp, const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
              double tolerance);
 
+/// Texel length of the longest edge of triangle (a, b, c) of old UVs.
+double longest_edge_texels(const WarpGrid& warp, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                           const Eigen::Vector2d& c);
+
 /// Splits the edges of `mesh` (lightmap UVs UV1, old layout) where the warp
 /// departs from its triangles by more than `options.tolerance` or turns one
 /// over, and all three edges of the `forced` triangles (rows of F, e.g. those
-/// a validation named). Vertices that were there keep every attribute bit for
-/// bit; UV1 of new vertices is the old layout's, ready to be mapped.
+/// a validation named); never an edge shorter than `options.min_edge_texels`,
+/// never past `options.max_triangles`. Vertices that were there keep every
+/// attribute bit for bit, and triangle f of the input stays row f (what is
+/// left of it); UV1 of new vertices is the old layout's, ready to be mapped.
 RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, const RefineOptions& options,
                              const std::vector<int>& forced = {});
 

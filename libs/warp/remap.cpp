@@ -56,81 +56,91 @@ DensityChange density_change(const scene::Scene& s, const std::vector<MatrixX2d>
   return d;
 }
 
-// The vertices of every triangle the check named, per mesh.
-std::vector<std::vector<char>> offending_vertices(const scene::Scene& s, const check::CheckReport& r) {
-  std::vector<std::vector<char>> marks(s.meshes.size());
-  auto mark = [&](const check::TriangleRef& t) {
-    auto& m = marks[std::size_t(t.mesh)];
-    const scene::Mesh& mesh = s.meshes[std::size_t(t.mesh)];
-    if (m.empty()) m.assign(std::size_t(mesh.V.rows()), 0);
-    for (int k = 0; k < 3; ++k) m[std::size_t(mesh.F(t.triangle, k))] = 1;
-  };
-  for (const auto* list : {&r.flipped, &r.degenerate, &r.outside}) {
-    for (const auto& t : *list) mark(t);
-  }
-  for (const auto* list : {&r.overlapping, &r.too_close}) {
-    for (const auto& p : *list) {
-      mark(p.a);
-      mark(p.b);
+// What the next round does about each failure the check named.
+struct Mending {
+  std::vector<std::vector<int>> split;  ///< per mesh: triangles to split (refinement can still mend them)
+  std::vector<UvBox> damp;              ///< old-layout bounds of the failures to damp the warp around
+};
+
+// Flipped, degenerate and overlapping triangles are split while they are
+// larger than a texel and the mesh has budget left (the warp is a bijection,
+// so fine enough triangles follow it); smaller ones, and every failure
+// splitting cannot mend (charts closer than the padding, UVs outside the
+// square), are damped.
+Mending mending(const check::CheckReport& r, const std::vector<MatrixX2d>& old, const scene::Scene& s,
+                const WarpGrid& warp, const RemapOptions& options, const std::vector<std::size_t>& budget) {
+  Mending m;
+  m.split.resize(s.meshes.size());
+  auto bounds = [&](const check::TriangleRef& t) {
+    const MatrixX2d& uv = old[std::size_t(t.mesh)];
+    const auto& F = s.meshes[std::size_t(t.mesh)].F;
+    UvBox box{uv.row(F(t.triangle, 0)).transpose(), uv.row(F(t.triangle, 0)).transpose()};
+    for (int k = 1; k < 3; ++k) {
+      box.lo = box.lo.cwiseMin(uv.row(F(t.triangle, k)).transpose());
+      box.hi = box.hi.cwiseMax(uv.row(F(t.triangle, k)).transpose());
     }
-  }
-  return marks;
-}
-
-// Rounds of splitting the triangles the check names.
-constexpr int kValidationRounds = 6;
-
-// Per mesh, the triangles that more splits can mend: flipped, degenerate and
-// overlapping ones (a squeezed gutter or a UV outside [0, 1] they cannot).
-std::vector<std::vector<int>> failing_triangles(const scene::Scene& s, const check::CheckReport& r) {
-  std::vector<std::vector<int>> faces(s.meshes.size());
+    return box;
+  };
+  auto splittable = [&](const check::TriangleRef& t) {
+    const auto i = std::size_t(t.mesh);
+    const auto& F = s.meshes[i].F;
+    const MatrixX2d& uv = old[i];
+    return options.refine && std::size_t(F.rows()) < budget[i] &&
+           longest_edge_texels(warp, uv.row(F(t.triangle, 0)).transpose(), uv.row(F(t.triangle, 1)).transpose(),
+                               uv.row(F(t.triangle, 2)).transpose()) >= kMinEdgeTexels;
+  };
+  auto mend = [&](const check::TriangleRef& t) {
+    if (splittable(t)) {
+      m.split[std::size_t(t.mesh)].push_back(t.triangle);
+    } else {
+      m.damp.push_back(bounds(t));
+    }
+  };
   for (const auto* list : {&r.flipped, &r.degenerate}) {
-    for (const auto& t : *list) faces[std::size_t(t.mesh)].push_back(t.triangle);
+    for (const auto& t : *list) mend(t);
   }
   for (const auto& p : r.overlapping) {
-    faces[std::size_t(p.a.mesh)].push_back(p.a.triangle);
-    faces[std::size_t(p.b.mesh)].push_back(p.b.triangle);
+    mend(p.a);
+    mend(p.b);
   }
-  for (auto& f : faces) {
+  for (const auto& t : r.outside) m.damp.push_back(bounds(t));
+  for (const auto& p : r.too_close) {
+    m.damp.push_back(bounds(p.a));
+    m.damp.push_back(bounds(p.b));
+  }
+  for (auto& f : m.split) {
     std::sort(f.begin(), f.end());
     f.erase(std::unique(f.begin(), f.end()), f.end());
   }
-  return faces;
+  return m;
 }
 
-// --no-refine: each round halves the warp at the vertices of the triangles
-// that fail, down to none (the old layout there), until the layout validates.
-check::CheckReport damp_until_valid(scene::Scene& s, const std::vector<MatrixX2d>& old, const RemapOptions& options,
-                                    const check::CheckOptions& check_options, RemapReport& report) {
-  std::vector<MatrixX2d> target(s.meshes.size());
-  std::vector<std::vector<double>> alpha(s.meshes.size());
+// Triangle budget of each mesh: its own triangles plus kTrianglesPerTexel per
+// texel its layout covers (at least its own count again).
+std::vector<std::size_t> triangle_budgets(const scene::Scene& s, const WarpGrid& warp) {
+  std::vector<std::size_t> budget(s.meshes.size(), 0);
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
-    if (!s.meshes[i].has_lightmap_uvs()) continue;
-    target[i] = s.meshes[i].UV1;
-    alpha[i].assign(std::size_t(s.meshes[i].V.rows()), 1.0);
+    const scene::Mesh& m = s.meshes[i];
+    if (!m.has_lightmap_uvs()) continue;
+    double texels = 0;
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f) texels += area(m.UV1, m.F, f) * warp.width * warp.height;
+    const auto n = std::size_t(m.F.rows());
+    budget[i] = n + std::max(n, std::size_t(std::ceil(kTrianglesPerTexel * texels)));
   }
-  check::CheckReport r = check::check_layout(lightmap_views(s), check_options);
-  for (int round = 0; round < options.max_damping_rounds && !r.is_valid(); ++round) {
-    const auto marks = offending_vertices(s, r);
-    bool changed = false;
-    for (std::size_t i = 0; i < marks.size(); ++i) {
-      for (std::size_t v = 0; v < marks[i].size(); ++v) {
-        double& a = alpha[i][v];
-        if (!marks[i][v] || a == 0.0) continue;
-        if (a == 1.0) ++report.vertices_damped;
-        a = a <= 1.0 / 32 ? 0.0 : 0.5 * a;
-        const auto row = Eigen::Index(v);
-        s.meshes[i].UV1.row(row) =
-            a == 0.0 ? old[i].row(row) : (old[i].row(row) + a * (target[i].row(row) - old[i].row(row))).eval();
-        report.min_damping = std::min(report.min_damping, a);
-        changed = true;
-      }
+  return budget;
+}
+
+// Vertices whose warp was damped, and the least fraction any of them kept.
+void count_damping(const std::vector<MatrixX2d>& old, const WarpGrid& warp, const Damping& damping,
+                   RemapReport& report) {
+  for (const MatrixX2d& uv : old) {
+    for (Eigen::Index v = 0; v < uv.rows(); ++v) {
+      const double k = kept_at(warp, damping, uv.row(v).transpose());
+      if (k == 1.0) continue;
+      ++report.vertices_damped;
+      report.min_damping = std::min(report.min_damping, k);
     }
-    if (!changed) break;  // the failing triangles are back at the old layout
-    ++report.damping_rounds;
-    r = check::check_layout(lightmap_views(s), check_options);
   }
-  return r;
 }
 
 }  // namespace
@@ -147,57 +157,55 @@ RemapResult remap_scene(const scene::Scene& scene, const WarpGrid& warp, const R
   report.padding = scene.atlas.padding;
   report.max_displacement_texels = max_displacement_texels(warp);
 
-  std::vector<MatrixX2d> old(s.meshes.size());
-  RefineOptions refine_options;
-  refine_options.tolerance = options.tolerance;
-  refine_options.max_rounds = options.max_refine_rounds;
-  std::size_t input_triangles = 0;
-  for (const scene::Mesh& mesh : scene.meshes) input_triangles += std::size_t(mesh.F.rows());
-  // Refinement stops growing past 64× the input (and 4M more): a warp that
-  // needs more is rejected by the validation instead of filling the memory.
-  refine_options.max_triangles = 64 * input_triangles + (std::size_t(1) << 22);
-  // Refines mesh i (its UV1 the old layout), then maps it.
-  auto refine_and_map = [&](std::size_t i, const std::vector<int>& forced) {
-    scene::Mesh& mesh = s.meshes[i];
-    if (options.refine) {
-      RefineResult refined = refine_for_warp(mesh, warp, refine_options, forced);
-      if (refined.splits > 0) mesh = std::move(refined.mesh);
-      report.refine_rounds += refined.rounds;
-    }
-    old[i] = mesh.UV1;
-    mesh.UV1 = mapped(warp, mesh.UV1);
-  };
-  for (std::size_t i = 0; i < s.meshes.size(); ++i) {
-    report.vertices_in += std::size_t(s.meshes[i].V.rows());
-    report.triangles_in += std::size_t(s.meshes[i].F.rows());
-    if (!s.meshes[i].has_lightmap_uvs()) continue;
-    ++report.meshes_remapped;
-    refine_and_map(i, {});
+  for (const scene::Mesh& mesh : scene.meshes) {
+    report.vertices_in += std::size_t(mesh.V.rows());
+    report.triangles_in += std::size_t(mesh.F.rows());
+    report.meshes_remapped += mesh.has_lightmap_uvs() ? 1 : 0;
   }
-
   check::CheckOptions check_options;
   check_options.width = warp.width;
   check_options.height = warp.height;
   check_options.padding = scene.atlas.padding;
-  if (options.refine) {
-    report.validation = check::check_layout(lightmap_views(s), check_options);
-    // Triangles the check still names (flipped, folded over a neighbour) split
-    // all their edges; the warp is a bijection, so fine enough triangles follow it.
-    for (int round = 0; round < kValidationRounds && !report.validation.is_valid(); ++round) {
-      const auto forced = failing_triangles(s, report.validation);
-      bool any = false;
-      for (std::size_t i = 0; i < forced.size(); ++i) {
-        if (forced[i].empty()) continue;
-        any = true;
-        s.meshes[i].UV1 = old[i];
-        refine_and_map(i, forced[i]);
+  const std::vector<std::size_t> budget = triangle_budgets(scene, warp);
+
+  // Each round refines (old layout) where the current warp bends triangles
+  // and where the last check named splittable ones, maps, and checks; what
+  // splitting cannot mend damps the warp around it for the next round.
+  std::vector<MatrixX2d> old(s.meshes.size());
+  Damping damping = no_damping(warp);
+  WarpGrid current = warp;
+  Mending next;
+  next.split.resize(s.meshes.size());
+  for (int round = 0;; ++round) {
+    for (std::size_t i = 0; i < s.meshes.size(); ++i) {
+      scene::Mesh& mesh = s.meshes[i];
+      if (!mesh.has_lightmap_uvs()) continue;
+      if (round > 0) mesh.UV1 = old[i];
+      if (options.refine) {
+        RefineOptions refine_options;
+        refine_options.tolerance = options.tolerance;
+        refine_options.min_edge_texels = kMinEdgeTexels;
+        refine_options.max_rounds = options.max_refine_rounds;
+        refine_options.max_triangles = budget[i];
+        RefineResult refined = refine_for_warp(mesh, current, refine_options, next.split[i]);
+        if (refined.splits > 0) mesh = std::move(refined.mesh);
+        report.refine_rounds += refined.rounds;
       }
-      if (!any) break;
-      report.validation = check::check_layout(lightmap_views(s), check_options);
+      old[i] = mesh.UV1;
+      mesh.UV1 = mapped(current, old[i]);
     }
-  } else {
-    report.validation = damp_until_valid(s, old, options, check_options, report);
+    report.validation = check::check_layout(lightmap_views(s), check_options);
+    if (report.validation.is_valid() || round == options.max_rounds) break;
+    next = mending(report.validation, old, s, warp, options, budget);
+    const bool splits = std::any_of(next.split.begin(), next.split.end(), [](auto& f) { return !f.empty(); });
+    const bool damped = !next.damp.empty() && damp_around(damping, warp, next.damp);
+    if (!splits && !damped) break;  // the failing triangles are back at the old layout
+    if (damped) {
+      ++report.damping_rounds;
+      current = damped_warp(warp, damping);
+    }
   }
+  count_damping(old, warp, damping, report);
   for (const scene::Mesh& mesh : s.meshes) {
     report.vertices_out += std::size_t(mesh.V.rows());
     report.triangles_out += std::size_t(mesh.F.rows());

@@ -11,16 +11,22 @@
 
 #include "check/layout_check.h"
 #include "scene/scene.h"
+#include "warp/damping.h"
 #include "warp/warp_grid.h"
 
 namespace lm::warp {
 
 struct RemapOptions {
-  bool refine = true;        ///< split edges where the warp bends triangles; false: damp instead
+  bool refine = true;        ///< split edges where the warp bends triangles; false: only damp
   double tolerance = 0.5;    ///< texels the linear image of a triangle may depart from the warp
-  int max_refine_rounds = 16;
-  int max_damping_rounds = 48;  ///< validate-and-damp rounds with refinement off
+  int max_refine_rounds = 16;  ///< split rounds per refinement
+  int max_rounds = 48;       ///< check-and-mend rounds (split or damp what the check names)
 };
+
+/// Refinement stops at this many triangles per texel a mesh's layout covers
+/// (on top of its own triangles): with no edge under a texel split, Rivara
+/// bisection stays below it, so the budget only binds on a degenerate input.
+inline constexpr double kTrianglesPerTexel = 8.0;
 
 /// Min / median / max over triangles of new UV area / old UV area (texels per
 /// m² of surface after / before), degenerate old triangles left out.
@@ -34,8 +40,8 @@ struct RemapReport {
   std::size_t triangles_added = 0;
   std::size_t meshes_remapped = 0;  ///< meshes with lightmap UVs
   int refine_rounds = 0;
-  int damping_rounds = 0;           ///< with refinement off: rounds that damped something
-  std::size_t vertices_damped = 0;  ///< vertices whose warp was damped
+  int damping_rounds = 0;           ///< rounds that damped the warp somewhere
+  std::size_t vertices_damped = 0;  ///< vertices (of the output) whose warp was damped
   double min_damping = 1;           ///< smallest fraction of the warp a vertex kept
   double tolerance = 0;
   bool refine = true;

@@ -1,0 +1,113 @@
+#include "warp/damping.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <queue>
+#include <utility>
+
+namespace lm::warp {
+namespace {
+
+// Node displacements in texels (Euclidean).
+std::vector<double> displacement_texels(const WarpGrid& warp) {
+  std::vector<double> d(warp.du.size());
+  for (std::size_t n = 0; n < d.size(); ++n) d[n] = std::hypot(warp.du[n] * warp.width, warp.dv[n] * warp.height);
+  return d;
+}
+
+// kept = min(1, min over nodes m of limit[m] + path cost from m), where a
+// step between neighbours (8-connected, length ℓ texels) costs
+// ℓ·kDampingShearTexels / (larger displacement of the two): the fraction
+// then changes by at most that much per step, so damping shifts neighbours
+// against each other by at most kDampingShearTexels·ℓ. Dijkstra from every
+// node whose limit is below 1; the distances, hence the result, do not depend
+// on the order in which ties are taken.
+std::vector<double> spread(const WarpGrid& warp, const std::vector<double>& limit) {
+  const std::vector<double> d = displacement_texels(warp);
+  std::vector<double> kept(limit.size(), 1.0);
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (std::size_t n = 0; n < limit.size(); ++n) {
+    if (limit[n] < 1.0) {
+      kept[n] = limit[n];
+      queue.push({limit[n], std::uint32_t(n)});
+    }
+  }
+  const int row = warp.width + 1;
+  while (!queue.empty()) {
+    const auto [value, n] = queue.top();
+    queue.pop();
+    if (value > kept[n]) continue;
+    const int i = int(n % std::uint32_t(row)), j = int(n / std::uint32_t(row));
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const int x = i + di, y = j + dj;
+        if ((di == 0 && dj == 0) || x < 0 || y < 0 || x > warp.width || y > warp.height) continue;
+        const std::size_t m = warp.node_index(x, y);
+        const double largest = std::max(d[n], d[m]);
+        const double step = largest == 0.0 ? 1.0 : std::hypot(di, dj) * kDampingShearTexels / largest;
+        const double candidate = value + step;
+        if (candidate < kept[m]) {
+          kept[m] = candidate;
+          queue.push({candidate, std::uint32_t(m)});
+        }
+      }
+    }
+  }
+  return kept;
+}
+
+}  // namespace
+
+Damping no_damping(const WarpGrid& warp) {
+  Damping d;
+  d.limit.assign(warp.du.size(), 1.0);
+  d.kept = d.limit;
+  return d;
+}
+
+bool damp_around(Damping& damping, const WarpGrid& warp, const std::vector<UvBox>& boxes) {
+  std::vector<char> marked(damping.limit.size(), 0);
+  for (const UvBox& box : boxes) {
+    const int i0 = std::max(0, int(std::floor(box.lo.x() * warp.width)) - 1);
+    const int i1 = std::min(warp.width, int(std::ceil(box.hi.x() * warp.width)) + 1);
+    const int j0 = std::max(0, int(std::floor(box.lo.y() * warp.height)) - 1);
+    const int j1 = std::min(warp.height, int(std::ceil(box.hi.y() * warp.height)) + 1);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) marked[warp.node_index(i, j)] = 1;
+    }
+  }
+  bool changed = false;
+  for (std::size_t n = 0; n < marked.size(); ++n) {
+    double& limit = damping.limit[n];
+    if (!marked[n] || limit == 0.0) continue;
+    limit = 0.5 * limit < kLeastDamping ? 0.0 : 0.5 * limit;
+    changed = true;
+  }
+  if (changed) damping.kept = spread(warp, damping.limit);
+  return changed;
+}
+
+WarpGrid damped_warp(const WarpGrid& warp, const Damping& damping) {
+  WarpGrid out = warp;
+  for (std::size_t n = 0; n < out.du.size(); ++n) {
+    const double k = damping.kept[n];
+    if (k == 1.0) continue;  // bit for bit the warp's own displacement
+    out.du[n] *= k;
+    out.dv[n] *= k;
+  }
+  return out;
+}
+
+double kept_at(const WarpGrid& warp, const Damping& damping, const Eigen::Vector2d& uv) {
+  const double x = uv.x() * warp.width, y = uv.y() * warp.height;
+  const int i = std::clamp(int(std::floor(x)), 0, warp.width - 1);
+  const int j = std::clamp(int(std::floor(y)), 0, warp.height - 1);
+  const double s = std::clamp(x - i, 0.0, 1.0), t = std::clamp(y - j, 0.0, 1.0);
+  const auto k = [&](int a, int b) { return damping.kept[warp.node_index(i + a, j + b)]; };
+  return (1 - s) * (1 - t) * k(0, 0) + s * (1 - t) * k(1, 0) + (1 - s) * t * k(0, 1) + s * t * k(1, 1);
+}
+
+}  // namespace lm::warp
