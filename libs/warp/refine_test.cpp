@@ -99,5 +99,25 @@ TEST(RefineForWarp, SplitsSharedEdgesOnceSoNoCracksOpen) {
   }
 }
 
+TEST(RefineForWarp, StopsAtTheTriangleBudgetAndSplitsNoShortEdge) {
+  const scene::Mesh m = grid_mesh(check::grid_layout(4, 4, 0.2, 0.2, 0.8, 0.8));
+  const WarpGrid warp = testing::twist_warp(64, 2 * M_PI, 0.3);
+  RefineOptions capped;
+  capped.max_triangles = std::size_t(m.F.rows()) + 40;
+  const RefineResult c = refine_for_warp(m, warp, capped);
+  EXPECT_GT(c.mesh.F.rows(), m.F.rows());
+  EXPECT_LE(std::size_t(c.mesh.F.rows()), capped.max_triangles);
+  // With no edge under 4 texels split, every triangle keeps a side of at least 2.
+  RefineOptions coarse;
+  coarse.min_edge_texels = 4;
+  const RefineResult r = refine_for_warp(m, warp, coarse);
+  EXPECT_GT(r.splits, 0u);
+  for (Eigen::Index f = 0; f < r.mesh.F.rows(); ++f) {
+    EXPECT_GE(longest_edge_texels(warp, uv_of(r.mesh, r.mesh.F(f, 0)), uv_of(r.mesh, r.mesh.F(f, 1)),
+                                  uv_of(r.mesh, r.mesh.F(f, 2))),
+              2.0 - 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace lm::warp

@@ -6,6 +6,7 @@
 #include <tbb/global_control.h>
 
 #include "core/error.h"
+#include "warp/refine.h"
 #include "warp/test_meshes.h"
 
 namespace lm::warp {
@@ -126,6 +127,90 @@ TEST(RemapScene, CurvedWarpOverlapsUnrefinedAndValidatesRefined) {
   EXPECT_GT(r.report.density.max, 1.0);
 }
 
+TEST(RemapScene, RefinementStaysWithinTheTriangleBudget) {
+  // A full turn: the old criterion split down to slivers of a texel's
+  // fraction here; now no edge under a texel is split.
+  const scene::Scene in = twisted_chart_scene();
+  const WarpGrid warp = testing::twist_warp(128, 2 * M_PI, 0.28);
+  const RemapResult r = remap_scene(in, warp, {});
+  ASSERT_TRUE(r.report.validation.is_valid());
+  const double texels = 0.6 * 0.6 * 128 * 128;
+  EXPECT_LE(double(r.report.triangles_out), double(r.report.triangles_in) + kTrianglesPerTexel * texels);
+  // The old layout of every output vertex, from its material UV (uv0_of is affine):
+  // halving an edge of at least a texel leaves every triangle a side of half a texel.
+  const scene::Mesh& out = r.scene.meshes[0];
+  auto old_uv = [&](int v) { return Eigen::Vector2d(2 * (out.UV0(v, 0) - 0.25), 1 - out.UV0(v, 1)); };
+  for (Eigen::Index f = 0; f < out.F.rows(); ++f) {
+    EXPECT_GE(longest_edge_texels(warp, old_uv(out.F(f, 0)), old_uv(out.F(f, 1)), old_uv(out.F(f, 2))), 0.5 - 1e-9);
+  }
+}
+
+// Two charts 5 texels apart in a 128² atlas (padding 2), and a relax-like warp:
+// cells grow up to 3× around (0.4, 0.5), inside chart a near its right side,
+// and shrink in a ring around that, squeezing the gap; a second, milder bump
+// sits inside chart b far from the gap.
+scene::Scene two_charts_beside_a_bump() {
+  const double gap = 5.0 / 128;
+  return scene_of({grid_mesh(check::merged(check::grid_layout(4, 4, 0.1, 0.1, 0.45, 0.9),
+                                           check::grid_layout(4, 4, 0.45 + gap, 0.1, 0.9, 0.9)))},
+                  128, 2);
+}
+
+WarpGrid two_bumps() {
+  auto bump = [](const Eigen::Vector2d& p, const Eigen::Vector2d& c, double sigma, double gain) {
+    return Eigen::Vector2d((p - c) * gain * std::exp(-(p - c).squaredNorm() / (sigma * sigma)));
+  };
+  return warp_from_function(128, 128, [&](const Eigen::Vector2d& p) {
+    // Clamped: the bumps' tails (1e-100) would push border nodes out of the square.
+    return Eigen::Vector2d((p + bump(p, {0.4, 0.5}, 0.05, 2.0) + bump(p, {0.78, 0.3}, 0.04, 1.0)).cwiseMax(0).cwiseMin(1));
+  });
+}
+
+TEST(RemapScene, CurvedWarpNearAGutterIsRefinedAndDampedOnlyAtTheGutter) {
+  const scene::Scene in = two_charts_beside_a_bump();
+  const scene::Mesh& mesh = in.meshes[0];
+  const WarpGrid warp = two_bumps();
+  validate_warp(warp, "two bumps");
+  check::CheckOptions padding2;
+  padding2.width = padding2.height = 128;
+  padding2.padding = 2;
+  auto check_mapped = [&](const scene::Mesh& m) {
+    scene::MatrixX2d uv(m.UV1.rows(), 2);
+    for (Eigen::Index v = 0; v < uv.rows(); ++v) uv.row(v) = warp.map(m.UV1.row(v).transpose()).transpose();
+    return check::check_layout({check::UvMesh{&uv, &m.F, nullptr}}, padding2);
+  };
+  // Refinement is needed: the straight images of the triangles miss the warp by over the tolerance.
+  double departure = 0;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const Eigen::Vector2d a = mesh.UV1.row(mesh.F(f, 0)), b = mesh.UV1.row(mesh.F(f, 1)), c = mesh.UV1.row(mesh.F(f, 2));
+    departure = std::max({departure, edge_departure(warp, a, b), interior_departure(warp, a, b, c)});
+  }
+  EXPECT_GT(departure, RemapOptions{}.tolerance);
+  // Damping is needed: refined to follow the full warp, the charts come closer than the padding.
+  const RefineResult refined = refine_for_warp(mesh, warp, {});
+  EXPECT_FALSE(check_mapped(refined.mesh).too_close.empty());
+
+  const RemapResult r = remap_scene(in, warp, {});
+  const scene::Mesh& out = r.scene.meshes[0];
+  EXPECT_TRUE(check::check_layout({check::UvMesh{&out.UV1, &out.F, nullptr}}, padding2).is_valid());
+  EXPECT_GT(r.report.triangles_added, 0u);
+  EXPECT_GT(r.report.vertices_damped, 0u);
+  EXPECT_LT(r.report.min_damping, 1.0);
+  // Chart b's vertex nearest the second bump (0.017 from its centre, moved by
+  // about 1.8 texels) is far from the gap and keeps the whole warp.
+  const double b0 = 0.45 + 5.0 / 128;
+  const Eigen::Vector2d near_bump(b0 + 3 * (0.9 - b0) / 4, 0.3);
+  int found = 0;
+  for (Eigen::Index v = 0; v < mesh.UV1.rows(); ++v) {
+    const Eigen::Vector2d uv = mesh.UV1.row(v).transpose();
+    if ((uv - near_bump).norm() > 1e-12) continue;
+    ++found;
+    EXPECT_GT((warp.map(uv) - uv).norm() * 128, 1.0);
+    EXPECT_EQ(out.UV1.row(v).transpose(), warp.map(uv));
+  }
+  EXPECT_EQ(found, 1);
+}
+
 TEST(RemapScene, NoRefineDampsTheWarpUntilTheLayoutValidates) {
   const scene::Scene in = twisted_chart_scene();
   RemapOptions options;
@@ -154,7 +239,7 @@ TEST(RemapScene, InvalidInputLayoutIsAnErrorNamingTheTriangles) {
   }
 }
 
-TEST(RemapScene, WarpThatSqueezesAGutterFailsThePaddingCheck) {
+TEST(RemapScene, WarpThatSqueezesAGutterIsDampedThereAndValidates) {
   // Two charts 4 texels apart; the warp compresses the gap between them to about 1 texel.
   const scene::Scene in = scene_of({grid_mesh(check::merged(check::grid_layout(2, 2, 0.1, 0.1, 0.5, 0.9),
                                                             check::grid_layout(2, 2, 0.5625, 0.1, 0.9, 0.9)))},
@@ -166,12 +251,24 @@ TEST(RemapScene, WarpThatSqueezesAGutterFailsThePaddingCheck) {
     const double w = u <= a ? u : u <= b ? a + (u - a) * 0.25 : b2 + (u - b) * (1 - b2) / (1 - b);
     return Eigen::Vector2d(w, p.y());
   });
-  try {
-    remap_scene(in, squeeze, {});
-    FAIL() << "no error";
-  } catch (const lm::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("closer than the padding"), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).find("input layout"), std::string::npos) << e.what();
+  for (bool refine : {true, false}) {
+    RemapOptions options;
+    options.refine = refine;
+    const RemapResult r = remap_scene(in, squeeze, options);
+    const scene::Mesh& out = r.scene.meshes[0];
+    check::CheckOptions padding2;
+    padding2.width = padding2.height = 64;
+    padding2.padding = 2;
+    EXPECT_TRUE(check::check_layout({check::UvMesh{&out.UV1, &out.F, nullptr}}, padding2).is_valid());
+    EXPECT_GT(r.report.vertices_damped, 0u);
+    EXPECT_GT(r.report.damping_rounds, 0);
+    // The right chart's far side (u = 0.9, 26 texels from the gap) keeps the whole warp.
+    for (Eigen::Index v = 0; v < in.meshes[0].UV1.rows(); ++v) {
+      const Eigen::Vector2d uv = in.meshes[0].UV1.row(v).transpose();
+      if (uv.x() == 0.9) {
+        EXPECT_EQ(out.UV1.row(v).transpose(), squeeze.map(uv)) << "vertex " << v;
+      }
+    }
   }
 }
 
