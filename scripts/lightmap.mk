@@ -27,9 +27,10 @@ BAKE_OPTS ?=
 # the demo it took the density gain at transitions from 1.03x to 1.12x.
 WAVELET_OPTS ?= --gamma 0.5
 RELAX_OPTS ?=
-# Refinement follows strongly curved warps with many new triangles (it grew the
-# demo from 1.3k to 700k); damping keeps the triangles and is the default here.
-REMAP_OPTS ?= --no-refine
+# remap refines the meshes where the warp bends them (at most ~8 triangles per
+# texel) and damps the warp only where splitting cannot help; at 256² this gives
+# 1.15-3.1x the texel density at transitions of --no-refine (docs/remap.md).
+REMAP_OPTS ?=
 COMPOSE_OPTS ?=
 
 COMMON := --quiet --threads $(THREADS)

@@ -28,7 +28,8 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("warp", a.warp, "Warp EXR from relax ((W+1)x(H+1) nodes, channels u, v)")->required();
   app.add_option("-o,--output", a.output, "Output scene with the remapped lightmap UVs")->required();
   app.add_flag("--no-refine", a.no_refine,
-               "Keep the triangles as they are; damp the warp locally where the layout would not validate");
+               "Keep the triangles as they are; only damp the warp locally where the layout would not validate "
+               "(by default the mesh is refined where the warp bends it, and damped only where splitting cannot help)");
   app.add_option("--tolerance", a.remap.tolerance,
                  "Texels a triangle's straight image may depart from the warp before it is refined")
       ->check(CLI::Range(1e-3, 1e3))
@@ -48,7 +49,9 @@ void run_remap(Args& a) {
   const lm::warp::RemapResult result = lm::warp::remap_scene(scene, warp, a.remap);
   if (result.report.vertices_damped > 0) {
     lm::cli::warn("warp damped at " + std::to_string(result.report.vertices_damped) +
-                  " vertices to keep the layout valid (run without --no-refine to follow it instead)");
+                  " vertices to keep the layout valid" +
+                  (a.no_refine ? " (run without --no-refine to follow it instead)"
+                               : " (charts closer than the padding, or triangles under a texel that would turn over)"));
   }
   lm::scene::write_scene(a.output, result.scene);
   if (!a.report.empty()) {
