@@ -107,6 +107,8 @@ double kept_at(const WarpGrid& warp, const Damping& damping, const Eigen::Vector
   const int j = std::clamp(int(std::floor(y)), 0, warp.height - 1);
   const double s = std::clamp(x - i, 0.0, 1.0), t = std::clamp(y - j, 0.0, 1.0);
   const auto k = [&](int a, int b) { return damping.kept[warp.node_index(i + a, j + b)]; };
+  // Equal corners give their value exactly (the weights need not sum to exactly 1).
+  if (k(0, 0) == k(1, 0) && k(0, 0) == k(0, 1) && k(0, 0) == k(1, 1)) return k(0, 0);
   return (1 - s) * (1 - t) * k(0, 0) + s * (1 - t) * k(1, 0) + (1 - s) * t * k(0, 1) + s * t * k(1, 1);
 }
 

@@ -63,6 +63,9 @@ TEST(Damping, RepeatedDampingEndsAtTheIdentityThere) {
   EXPECT_EQ(damped.map(p), p);
   EXPECT_EQ(kept_at(warp, d, p), 0.0);
   EXPECT_EQ(kept_at(warp, d, {0.95, 0.95}), 1.0);
+  // Exactly 1 wherever nothing was damped, at any point of a cell.
+  const Damping none = no_damping(warp);
+  for (double u = 0.013; u < 1; u += 0.0371) EXPECT_EQ(kept_at(warp, none, {u, 1 - u}), 1.0) << u;
 }
 
 }  // namespace
