@@ -130,6 +130,19 @@ std::vector<std::size_t> triangle_budgets(const scene::Scene& s, const WarpGrid&
   return budget;
 }
 
+// Refines `mesh` (UV1 the old layout) for `warp` within `budget` triangles,
+// splitting the `forced` triangles too; returns the rounds that split something.
+int refine_in_place(scene::Mesh& mesh, const WarpGrid& warp, const RemapOptions& options, std::size_t budget,
+                    const std::vector<int>& forced) {
+  RefineOptions refine_options;
+  refine_options.tolerance = options.tolerance;
+  refine_options.max_rounds = options.max_refine_rounds;
+  refine_options.max_triangles = budget;
+  RefineResult refined = refine_for_warp(mesh, warp, refine_options, forced);
+  if (refined.splits > 0) mesh = std::move(refined.mesh);
+  return refined.rounds;
+}
+
 // Vertices whose warp was damped, and the least fraction any of them kept.
 void count_damping(const std::vector<MatrixX2d>& old, const WarpGrid& warp, const Damping& damping,
                    RemapReport& report) {
@@ -178,21 +191,13 @@ RemapResult remap_scene(const scene::Scene& scene, const WarpGrid& warp, const R
   next.split.resize(s.meshes.size());
   for (int round = 0;; ++round) {
     for (std::size_t i = 0; i < s.meshes.size(); ++i) {
-      scene::Mesh& mesh = s.meshes[i];
-      if (!mesh.has_lightmap_uvs()) continue;
-      if (round > 0) mesh.UV1 = old[i];
+      if (!s.meshes[i].has_lightmap_uvs()) continue;
+      if (round > 0) s.meshes[i].UV1 = old[i];
       if (options.refine) {
-        RefineOptions refine_options;
-        refine_options.tolerance = options.tolerance;
-        refine_options.min_edge_texels = kMinEdgeTexels;
-        refine_options.max_rounds = options.max_refine_rounds;
-        refine_options.max_triangles = budget[i];
-        RefineResult refined = refine_for_warp(mesh, current, refine_options, next.split[i]);
-        if (refined.splits > 0) mesh = std::move(refined.mesh);
-        report.refine_rounds += refined.rounds;
+        report.refine_rounds += refine_in_place(s.meshes[i], current, options, budget[i], next.split[i]);
       }
-      old[i] = mesh.UV1;
-      mesh.UV1 = mapped(current, old[i]);
+      old[i] = s.meshes[i].UV1;
+      s.meshes[i].UV1 = mapped(current, old[i]);
     }
     report.validation = check::check_layout(lightmap_views(s), check_options);
     if (report.validation.is_valid() || round == options.max_rounds) break;
