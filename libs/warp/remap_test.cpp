@@ -273,18 +273,21 @@ TEST(RemapScene, WarpThatSqueezesAGutterIsDampedThereAndValidates) {
 }
 
 TEST(RemapScene, SameBytesAtOneAndTwoThreads) {
-  const scene::Scene in = twisted_chart_scene();
-  const WarpGrid warp = testing::twist_warp(128, 3.0, 0.28);
-  auto run = [&](int threads, bool refine) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-    RemapOptions options;
-    options.refine = refine;
-    return remap_scene(in, warp, options).scene.meshes[0];
-  };
-  for (bool refine : {true, false}) {
-    const scene::Mesh one = run(1, refine), two = run(2, refine);
-    EXPECT_EQ(one.F, two.F);
-    EXPECT_TRUE(same_bytes(one.UV1, two.UV1));
+  // The twist (refined, or damped) and the bump by a gutter (refined and damped).
+  const std::pair<scene::Scene, WarpGrid> cases[] = {{twisted_chart_scene(), testing::twist_warp(128, 3.0, 0.28)},
+                                                     {two_charts_beside_a_bump(), two_bumps()}};
+  for (const auto& [in, warp] : cases) {
+    auto run = [&](int threads, bool refine) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+      RemapOptions options;
+      options.refine = refine;
+      return remap_scene(in, warp, options).scene.meshes[0];
+    };
+    for (bool refine : {true, false}) {
+      const scene::Mesh one = run(1, refine), two = run(2, refine);
+      EXPECT_EQ(one.F, two.F);
+      EXPECT_TRUE(same_bytes(one.UV1, two.UV1));
+    }
   }
 }
 
