@@ -6,7 +6,7 @@
 // edges are split at their midpoints (OpenMesh edge splits), every new vertex
 // blending positions, normals, both UV sets and the other attributes of the
 // original vertices (scene/openmesh_mesh.h), until the triangles follow the
-// warp.
+// warp or are smaller than a texel.
 #pragma once
 
 #include <cstddef>

@@ -2,9 +2,12 @@
 // §3 "New UVs"): every vertex's TEXCOORD_1 goes through the warp once (a
 // shared vertex maps once, so charts stay connected), TEXCOORD_0, normals and
 // positions untouched. Where the warp bends the triangles, the mesh is
-// refined first (refine.h); with refinement off, the warp is damped locally
-// instead. The result is always validated (check/layout_check.h): a layout
-// that fails is an error naming the triangles, never a result.
+// refined first (refine.h), down to a texel; where the check then still fails
+// and splitting cannot help (charts closer than the padding, sub-texel
+// triangles turned over), the warp is damped there (damping.h); with
+// refinement off, damping is all there is. The result is always validated
+// (check/layout_check.h): a layout that fails is an error naming the
+// triangles, never a result.
 #pragma once
 
 #include <string>
