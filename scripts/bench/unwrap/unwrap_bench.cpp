@@ -35,6 +35,7 @@ void unwrap_mesh(benchmark::State& state, const std::string& name, double scale)
   state.counters["seconds_charts"] = report.seconds_charts + report.seconds_parameterize;
   state.counters["seconds_pack"] = report.seconds_pack;
   state.counters["texels_per_unit"] = report.texels_per_unit;
+  state.counters["pack_attempts"] = report.pack_attempts;
 }
 
 }  // namespace

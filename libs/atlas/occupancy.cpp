@@ -1,0 +1,146 @@
+#include "atlas/occupancy.h"
+
+#include <algorithm>
+#include <cassert>
+
+namespace lm::atlas {
+namespace {
+
+constexpr int kLeft = 64;  // free columns stored left of column 0: a padded run may start up to 64 texels left
+// Window levels kept per atlas, at most: a level costs n × (n + 128) bits.
+constexpr long long kLevelBudgetBytes = 32ll << 20;
+
+int floor_log2(int v) { return 31 - __builtin_clz(unsigned(v)); }
+
+}  // namespace
+
+Shape make_shape(Footprint raw, int pad) {
+  assert(pad >= 0 && pad <= kLeft);
+  Shape s;
+  s.padded = dilate(raw, pad);
+  s.pad = pad;
+  for (const auto& row : raw.rows) {
+    int n = 0, longest = 0;
+    for (const auto& r : row) n += r[1] - r[0] + 1, longest = std::max(longest, r[1] - r[0] + 1);
+    s.row_texels.push_back(n);
+    s.row_longest_run.push_back(longest);
+  }
+  s.raw = std::move(raw);
+  return s;
+}
+
+Occupancy::Occupancy(int resolution)
+    : n_(resolution),
+      row_words_((kLeft + resolution + 63) / 64 + 1),
+      free_total_((long long)resolution * resolution),
+      free_(resolution, resolution),
+      longest_free_(resolution, resolution) {
+  // Windows up to the widest padded run: n + 2·64 columns.
+  const int levels = floor_log2(n_ + 2 * kLeft) + 1;
+  const long long level_bytes = (long long)n_ * row_words_ * 8;
+  cached_levels_ = int(std::clamp<long long>(kLevelBudgetBytes / level_bytes, 1, levels));
+  levels_.assign(cached_levels_, std::vector<std::uint64_t>(size_t(n_) * row_words_, 0));
+  scratch_.resize(row_words_);
+  blocked_.reserve((n_ + 63) / 64);
+}
+
+std::uint64_t Occupancy::bits_at(const std::uint64_t* row, long long bit) const {
+  const long long q = bit >> 6;
+  const int t = int(bit & 63);
+  if (q >= row_words_) return 0;
+  const std::uint64_t hi = q + 1 < row_words_ ? row[q + 1] : 0;
+  return t == 0 ? row[q] : (row[q] >> t) | (hi << (64 - t));
+}
+
+const std::uint64_t* Occupancy::window_level(int row, int level) const {
+  if (level < cached_levels_) return &levels_[level][size_t(row) * row_words_];
+  // Past the memory budget (atlases over ~4096²): double the highest cached level on the spot.
+  const std::uint64_t* top = &levels_[cached_levels_ - 1][size_t(row) * row_words_];
+  std::copy(top, top + row_words_, scratch_.begin());
+  for (int k = cached_levels_; k <= level; ++k) {
+    const long long step = 1ll << (k - 1);
+    for (int w = 0; w < row_words_; ++w) scratch_[w] |= bits_at(scratch_.data(), 64ll * w + step);
+  }
+  return scratch_.data();
+}
+
+bool Occupancy::rows_have_room(const Shape& s, int y) const {
+  for (int r = 0; r < s.raw.height; ++r)
+    if (free_[y + r] < s.row_texels[r] || longest_free_[y + r] < s.row_longest_run[r]) return false;
+  return true;
+}
+
+// ORs into blocked_ the x at which padded row r (atlas row y - pad + r) meets an occupied texel.
+void Occupancy::or_row_into(const Shape& s, int r, int y) const {
+  const int row = y - s.pad + r;
+  if (row < 0 || row >= n_) return;
+  for (const auto& run : s.padded.rows[r]) {
+    const int length = run[1] - run[0] + 1, level = floor_log2(length);
+    // Two windows of 2^level columns cover the run: one at its start, one ending at its end.
+    const std::uint64_t* window = window_level(row, level);
+    const long long start = kLeft + run[0] - s.pad, end = start + length - (1 << level);
+    for (size_t w = 0; w < blocked_.size(); ++w)
+      blocked_[w] |= bits_at(window, 64ll * w + start) | bits_at(window, 64ll * w + end);
+  }
+}
+
+int Occupancy::first_fit_in_row(const Shape& s, int y, int& hint) const {
+  if (s.raw.width > n_ || y + s.raw.height > n_ || !rows_have_room(s, y)) return -1;
+  const int positions = n_ - s.raw.width + 1;
+  blocked_.assign(size_t(positions + 63) / 64, 0);
+  if (positions % 64) blocked_.back() = ~std::uint64_t(0) << (positions % 64);
+  auto all_blocked = [&] {
+    return std::all_of(blocked_.begin(), blocked_.end(), [](std::uint64_t w) { return w == ~std::uint64_t(0); });
+  };
+  // The row that blocked the last query most likely blocks this one too.
+  hint = std::clamp(hint, 0, s.padded.height - 1);
+  or_row_into(s, hint, y);
+  if (all_blocked()) return -1;
+  for (int r = 0; r < s.padded.height; ++r) {
+    if (r == hint) continue;
+    or_row_into(s, r, y);
+    if (all_blocked()) {
+      hint = r;
+      return -1;
+    }
+  }
+  for (size_t w = 0; w < blocked_.size(); ++w)
+    if (~blocked_[w]) return int(64 * w) + __builtin_ctzll(~blocked_[w]);
+  return -1;
+}
+
+void Occupancy::update_row(int row) {
+  for (int k = 1; k < cached_levels_; ++k) {
+    const std::uint64_t* below = &levels_[k - 1][size_t(row) * row_words_];
+    std::uint64_t* level = &levels_[k][size_t(row) * row_words_];
+    for (int w = 0; w < row_words_; ++w) level[w] = below[w] | bits_at(below, 64ll * w + (1ll << (k - 1)));
+  }
+  const std::uint64_t* bits = &levels_[0][size_t(row) * row_words_];
+  int longest = 0, run = 0;
+  for (int c = 0; c < n_; ++c) {
+    const int bit = kLeft + c;
+    if (bits[bit >> 6] >> (bit & 63) & 1) {
+      longest = std::max(longest, run);
+      run = 0;
+    } else {
+      ++run;
+    }
+  }
+  longest_free_[row] = std::max(longest, run);
+}
+
+void Occupancy::mark(const Footprint& raw, int x, int y) {
+  for (int r = 0; r < raw.height; ++r) {
+    std::uint64_t* bits = &levels_[0][size_t(y + r) * row_words_];
+    for (const auto& run : raw.rows[r])
+      for (int c = x + run[0]; c <= x + run[1]; ++c) {
+        const int bit = kLeft + c;
+        const std::uint64_t mask = std::uint64_t(1) << (bit & 63);
+        if (!(bits[bit >> 6] & mask)) --free_[y + r], --free_total_;
+        bits[bit >> 6] |= mask;
+      }
+    update_row(y + r);
+  }
+}
+
+}  // namespace lm::atlas
