@@ -8,11 +8,11 @@
 
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
-#include <CGAL/Surface_mesh_parameterization/ARAP_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/LSCM_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/parameterize.h>
 #include <Eigen/Geometry>
 
+#include "atlas/arap.h"
 #include "atlas/injectivity.h"
 #include "atlas/stretch.h"
 
@@ -25,6 +25,7 @@ using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
 using VertexIndex = SurfaceMesh::Vertex_index;
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr int kArapIterationsPerCheck = 8;
 
 ChartUV make_chart(const Surface& s, int mesh, const std::vector<int>& faces) {
   ChartUV c;
@@ -107,6 +108,23 @@ bool cgal_map(ChartUV& c, const Parameterizer& parameterizer) {
   return is_injective(c);
 }
 
+// ARAP from the current map, a few iterations at a time, as long as the map
+// stays injective and its stretch goes down.
+void relax_as_rigid_as_possible(ChartUV& c, const ParameterizeOptions& o, ParameterizeStats& stats) {
+  double best = stretch(c).l2();
+  bool improved = false;
+  ChartUV next = c;
+  for (int done = 0; done < o.arap_iterations; done += kArapIterationsPerCheck) {
+    next.uv = arap_uvs(next, kArapIterationsPerCheck);
+    if (next.uv.empty()) break;
+    normalize(next);
+    const double l2 = stretch(next).l2();
+    if (!(l2 < best) || !is_injective(next)) break;
+    best = l2, c.uv = next.uv, improved = true;
+  }
+  if (improved) --stats.lscm, ++stats.arap;
+}
+
 // Maps the chart in place; false when no injective map was found.
 bool map_chart(ChartUV& c, const ParameterizeOptions& o, ParameterizeStats& stats) {
   const Eigen::Vector3d n = mean_normal(c);
@@ -120,16 +138,15 @@ bool map_chart(ChartUV& c, const ParameterizeOptions& o, ParameterizeStats& stat
   if (!is_disk(c.tri, int(c.xyz.size()))) return false;
   if (!cgal_map(c, SMP::LSCM_parameterizer_3<SurfaceMesh>())) return false;
   ++stats.lscm;
-  const double lscm_stretch = stretch(c).l2();
-  if (lscm_stretch > o.arap_above_stretch && int(c.tri.size()) <= o.arap_max_faces) {
-    ChartUV arap = c;
-    if (cgal_map(arap, SMP::ARAP_parameterizer_3<SurfaceMesh>()) && stretch(arap).l2() < lscm_stretch) {
-      c.uv = std::move(arap.uv);
-      --stats.lscm;
-      ++stats.arap;
-    }
-  }
+  if (stretch(c).l2() > o.arap_above_stretch) relax_as_rigid_as_possible(c, o, stats);
   return true;
+}
+
+// A chart of one triangle is never split: it maps without stretch.
+bool is_too_stretched(const ChartUV& c, const ParameterizeOptions& o) {
+  if (c.tri.size() < 2) return false;
+  const StretchSums s = stretch(c);
+  return s.l2() > o.max_l2_stretch || s.linf() > o.max_linf_stretch;
 }
 
 // Splits a chart in two connected halves grown breadth-first from two far-apart faces.
@@ -178,7 +195,7 @@ std::array<std::vector<int>, 2> split(const ChartUV& c, const std::vector<int>& 
 std::vector<ChartUV> parameterize_chart(const Surface& surface, int mesh, const std::vector<int>& faces,
                                         const ParameterizeOptions& options, ParameterizeStats& stats) {
   ChartUV chart = make_chart(surface, mesh, faces);
-  if (map_chart(chart, options, stats)) return {std::move(chart)};
+  if (map_chart(chart, options, stats) && !is_too_stretched(chart, options)) return {std::move(chart)};
   ++stats.splits;
   std::vector<ChartUV> result;
   for (const auto& half : split(chart, faces))

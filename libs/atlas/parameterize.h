@@ -1,6 +1,6 @@
 // Per-chart parameterization: orthographic projection onto the chart's
 // mean plane when the chart is planar, otherwise CGAL's LSCM (Lévy et al.
-// 2002), and CGAL's ARAP (Liu et al. 2008) where it lowers the stretch. A
+// 2002), and ARAP (Liu et al. 2008, arap.h) where it lowers the stretch. A
 // map that is not one-to-one (injectivity.h) is never kept: the chart is
 // split in two and each half is redone, down to single triangles, which
 // always project.
@@ -15,8 +15,10 @@ namespace lm::atlas {
 
 struct ParameterizeOptions {
   double planar_angle_deg = 1;        ///< project when every normal is this close to the mean
-  double arap_above_stretch = 1.004;  ///< try ARAP when LSCM's L2 stretch exceeds this
-  int arap_max_faces = 3000;          ///< ARAP is iterative: only for charts up to this size
+  double arap_above_stretch = 1.0005;  ///< try ARAP when LSCM's L2 stretch exceeds this
+  int arap_iterations = 32;            ///< local/global steps at most (arap.h)
+  double max_l2_stretch = 1.01;        ///< a chart mapped with more L2 stretch is split and redone
+  double max_linf_stretch = 2;         ///< likewise for L∞ stretch
 };
 
 /// How the charts were mapped (summed over charts).
