@@ -35,6 +35,16 @@ std::vector<std::array<int, 2>> border_edges(const std::vector<std::array<int, 3
   return border;
 }
 
+// Whether triangle b lies on the outer (right, closed) side of one of a's edges.
+bool separated_by_edge_of(const std::array<Point, 3>& a, const std::array<Point, 3>& b) {
+  for (int k = 0; k < 3; ++k) {
+    bool outside = true;
+    for (int m = 0; m < 3 && outside; ++m) outside = CGAL::orientation(a[k], a[(k + 1) % 3], b[m]) != CGAL::LEFT_TURN;
+    if (outside) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 int flipped_triangles(const std::vector<std::array<int, 3>>& tri, const std::vector<Eigen::Vector2d>& uv) {
@@ -123,6 +133,38 @@ bool overlaps_itself(const std::vector<std::array<int, 3>>& tri, const std::vect
           return true;
       }
   return false;
+}
+
+std::array<int, 2> overlapping_triangles(const std::vector<std::array<int, 3>>& tri,
+                                         const std::vector<Eigen::Vector2d>& uv) {
+  if (tri.size() < 2) return {-1, -1};
+  Eigen::Vector2d lo = uv[tri[0][0]], hi = lo;
+  for (const auto& t : tri)
+    for (int v : t) lo = lo.cwiseMin(uv[v]), hi = hi.cwiseMax(uv[v]);
+  const int n = std::max(1, int(std::sqrt(double(tri.size()))));
+  const Eigen::Vector2d size = (hi - lo).cwiseMax(Eigen::Vector2d::Constant(1e-300));
+  auto cell = [&](double x, int axis) { return std::clamp(int((x - lo[axis]) / size[axis] * n), 0, n - 1); };
+  std::vector<std::vector<int>> grid(size_t(n) * n);
+  for (size_t i = 0; i < tri.size(); ++i) {
+    Eigen::Vector2d a = uv[tri[i][0]], b = a;
+    for (int v : tri[i]) a = a.cwiseMin(uv[v]), b = b.cwiseMax(uv[v]);
+    for (int y = cell(a.y(), 1); y <= cell(b.y(), 1); ++y)
+      for (int x = cell(a.x(), 0); x <= cell(b.x(), 0); ++x) grid[size_t(y) * n + x].push_back(int(i));
+  }
+  std::array<int, 2> first{-1, -1};
+  for (const auto& bucket : grid)
+    for (size_t i = 0; i < bucket.size(); ++i)
+      for (size_t j = i + 1; j < bucket.size(); ++j) {
+        const auto& s = tri[bucket[i]];
+        const auto& t = tri[bucket[j]];
+        const std::array<Point, 3> a{point(uv[s[0]]), point(uv[s[1]]), point(uv[s[2]])};
+        const std::array<Point, 3> b{point(uv[t[0]]), point(uv[t[1]]), point(uv[t[2]])};
+        if (separated_by_edge_of(a, b) || separated_by_edge_of(b, a)) continue;
+        // The least pair, whatever the grid's order, so the message does not depend on it.
+        const std::array<int, 2> pair{std::min(bucket[i], bucket[j]), std::max(bucket[i], bucket[j])};
+        if (first[0] < 0 || pair < first) first = pair;
+      }
+  return first;
 }
 
 }  // namespace lm::atlas

@@ -23,4 +23,12 @@ bool is_disk(const std::vector<std::array<int, 3>>& tri, int vertex_count);
 /// (exact predicate), or an interior vertex is wound more than once.
 bool overlaps_itself(const std::vector<std::array<int, 3>>& tri, const std::vector<Eigen::Vector2d>& uv);
 
+/// The first pair (i, j), i < j, of counter-clockwise triangles whose UV
+/// interiors overlap, or {-1, -1}. Triangles may share vertices or edges, or
+/// be a soup; touching is not overlapping. Exact: two triangles are apart
+/// when the line of one of their six edges has the other triangle on its
+/// outer side (closed). Candidate pairs come from a uniform grid.
+std::array<int, 2> overlapping_triangles(const std::vector<std::array<int, 3>>& tri,
+                                         const std::vector<Eigen::Vector2d>& uv);
+
 }  // namespace lm::atlas

@@ -66,5 +66,16 @@ TEST(Injectivity, FoldedStripOverlapsItselfAndFlatStripDoesNot) {
   EXPECT_TRUE(overlaps_itself(spiral, uv));
 }
 
+TEST(Injectivity, OverlappingTrianglesSeesInteriorsOnly) {
+  const std::vector<Eigen::Vector2d> uv{{0, 0}, {1, 0}, {1, 1}, {0, 1}, {2, 0}, {0.2, 0.1}, {0.9, 0.1}, {0.9, 0.8}};
+  // Two halves of a square share an edge; a third triangle touches a corner only.
+  EXPECT_EQ(overlapping_triangles({{0, 1, 2}, {0, 2, 3}, {1, 4, 2}}, uv), (std::array<int, 2>{-1, -1}));
+  // A triangle inside another (no shared vertex), and one crossing a neighbour's edge.
+  EXPECT_EQ(overlapping_triangles({{0, 1, 2}, {5, 6, 7}}, uv), (std::array<int, 2>{0, 1}));
+  EXPECT_EQ(overlapping_triangles({{0, 2, 3}, {0, 1, 2}, {0, 4, 3}}, uv), (std::array<int, 2>{0, 2}));
+  // The same triangle twice (a soup) overlaps itself.
+  EXPECT_EQ(overlapping_triangles({{0, 1, 2}, {0, 1, 2}}, uv), (std::array<int, 2>{0, 1}));
+}
+
 }  // namespace
 }  // namespace lm::atlas

@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include "atlas/injectivity.h"
 #include "core/error.h"
 
 namespace lm::atlas {
@@ -15,6 +16,32 @@ namespace {
 int find(std::vector<int>& parent, int x) {
   while (parent[x] != x) x = parent[x] = parent[parent[x]];
   return x;
+}
+
+// The first triangle of the chart that is not counter-clockwise.
+int first_flipped(const ChartUV& c) {
+  for (size_t i = 0; i < c.tri.size(); ++i)
+    if (flipped_triangles({c.tri[i]}, c.uv) > 0) return int(i);
+  return -1;
+}
+
+// An authored chart must be one-to-one: every triangle wound the same way
+// (a chart wound clockwise throughout is mirrored) and no two overlapping.
+void check_authored(ChartUV& c, const std::string& where) {
+  auto mirror = [&] {
+    for (auto& p : c.uv) p.x() = -p.x();
+  };
+  if (const int not_ccw = flipped_triangles(c.tri, c.uv); not_ccw > 0) {
+    mirror();
+    if (const int not_cw = flipped_triangles(c.tri, c.uv); not_cw > 0) {
+      if (not_cw >= not_ccw) mirror();  // name a triangle against the winding of most
+      throw Error(where + ": triangle " + std::to_string(c.faces[first_flipped(c)]) +
+                  " is flipped or has zero area against the rest of its chart");
+    }
+  }
+  if (const auto pair = overlapping_triangles(c.tri, c.uv); pair[0] >= 0)
+    throw Error(where + ": triangles " + std::to_string(c.faces[pair[0]]) + " and " + std::to_string(c.faces[pair[1]]) +
+                " of one chart overlap");
 }
 
 }  // namespace
@@ -71,7 +98,9 @@ KeptCharts charts_from_uvs(const scene::Scene& scene, int mesh_index) {
     c.corner_vertex.push_back({F(f, 0), F(f, 1), F(f, 2)});
     c.tri.push_back(t);
   }
+  const std::string where = "mesh \"" + mesh.name + "\": " + (has1 ? "TEXCOORD_1" : "TEXCOORD_0");
   for (ChartUV& c : out.charts) {
+    check_authored(c, where);
     const double a2 = std::abs(c.uv_area()), a3 = c.surface_area();
     Eigen::Vector2d lo = c.uv[0], hi = c.uv[0];
     for (const auto& p : c.uv) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);

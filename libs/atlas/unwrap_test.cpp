@@ -181,6 +181,60 @@ TEST(Unwrap, KeepUvRepacksAuthoredChartsWithoutReshaping) {
   }
 }
 
+// A ring of `quads` quads of 60° each around the UV origin, on a helix in
+// space (so no two quads meet in position but the neighbours): past six
+// quads the ring winds over itself in UV.
+scene::Mesh uv_ring(int quads) {
+  scene::Mesh m;
+  m.name = "ring";
+  m.V.resize(2 * (quads + 1), 3);
+  m.UV0.resize(2 * (quads + 1), 2);
+  for (int k = 0; k <= quads; ++k) {
+    const double a = k * 3.14159265358979323846 / 3;
+    for (int r = 0; r < 2; ++r) {
+      const double radius = 1 + r;
+      m.V.row(2 * k + r) << radius * std::cos(a), radius * std::sin(a), 0.3 * k;
+      m.UV0.row(2 * k + r) << radius * std::cos(a), radius * std::sin(a);
+    }
+  }
+  m.F.resize(2 * quads, 3);
+  for (int k = 0; k < quads; ++k) {
+    m.F.row(2 * k) << 2 * k, 2 * k + 1, 2 * k + 3;
+    m.F.row(2 * k + 1) << 2 * k, 2 * k + 3, 2 * k + 2;
+  }
+  return m;
+}
+
+std::string keep_uv_error(const scene::Mesh& mesh) {
+  scene::Scene in;
+  in.meshes = {mesh};
+  UnwrapOptions o = at(256);
+  o.keep_uv = true;
+  try {
+    unwrap(in, o);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Unwrap, KeepUvRejectsAChartThatOverlapsItself) {
+  EXPECT_EQ(keep_uv_error(uv_ring(5)), "");  // 300°: one-to-one
+  // Seven quads: the seventh (triangles 12, 13) lies on the first (0, 1); triangle 1 meets both.
+  EXPECT_EQ(keep_uv_error(uv_ring(7)), "mesh \"ring\": TEXCOORD_0: triangles 0 and 12 of one chart overlap");
+}
+
+TEST(Unwrap, KeepUvRejectsAFoldedChartAndMirrorsAClockwiseOne) {
+  scene::Mesh ring = uv_ring(3);
+  for (Eigen::Index v = 0; v < ring.UV0.rows(); ++v) ring.UV0(v, 0) = -ring.UV0(v, 0);
+  EXPECT_EQ(keep_uv_error(ring), "");  // clockwise throughout: mirrored, kept
+  // Triangle 4's last corner moved across its first edge: the chart folds there.
+  ring = uv_ring(3);
+  ring.UV0.row(ring.F(4, 2)) = ring.UV0.row(ring.F(4, 0)) + 2 * (ring.UV0.row(ring.F(4, 1)) - ring.UV0.row(ring.F(4, 0))) -
+                                (ring.UV0.row(ring.F(4, 2)) - ring.UV0.row(ring.F(4, 0)));
+  EXPECT_NE(keep_uv_error(ring).find("TEXCOORD_0: triangle "), std::string::npos) << keep_uv_error(ring);
+}
+
 TEST(Unwrap, NothingToUnwrapIsAnError) {
   scene::Scene in;
   EXPECT_THROW(unwrap(in, at(64)), Error);

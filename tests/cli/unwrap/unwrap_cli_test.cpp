@@ -106,6 +106,19 @@ TEST(UnwrapCli, DegenerateTrianglesAreAWarning) {
   EXPECT_TRUE(fs::exists(dir / "out.gltf"));
 }
 
+TEST(UnwrapCli, KeepUvRejectsAFoldedChartNamingTheTriangle) {
+  const fs::path dir = lm::test::scratch_dir();
+  // A unit square in two triangles sharing the edge 1-3 in position and UV;
+  // the second's UVs wind the other way: the chart folds over that edge.
+  const fs::path in = write(dir / "folded.obj",
+                            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 2 0.5\n"
+                            "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n");
+  expect_failure_without_output(in.string() + " -o " + (dir / "out.gltf").string() + " --keep-uv", in,
+                                dir / "out.gltf");
+  const auto r = run("unwrap", in.string() + " -o " + (dir / "out.gltf").string() + " --keep-uv");
+  EXPECT_NE(r.err.find("TEXCOORD_1: triangle 1 is flipped"), std::string::npos) << r.err;  // an OBJ's vt are lightmap UVs
+}
+
 TEST(UnwrapCli, BadOptionIsACommandLineMistake) {
   const fs::path dir = lm::test::scratch_dir();
   const fs::path in = write(dir / "cube.obj", cube_obj());
