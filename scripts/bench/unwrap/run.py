@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Runs bench_unwrap and prints the comparison with xatlas (issue 2) as a
-Markdown table: coverage, L2 stretch, charts, time (charts + pack).
+Markdown table: coverage, L2 and L-infinity stretch, charts, wall time
+(charts + pack), CPU time of the whole unwrap, and the packings tried.
 
 Usage: scripts/bench/unwrap/run.py [BUILD_DIR]   (default: build)
 """
@@ -26,17 +27,18 @@ def main():
     binary = os.path.join(build, "bin", "bench_unwrap")
     out = subprocess.run([binary, "--benchmark_format=json"], check=True, capture_output=True, text=True).stdout
     rows = {b["name"].split("/")[1]: b for b in json.loads(out)["benchmarks"] if "error_occurred" not in b}
-    print("| mesh | coverage ours / xatlas bf | L2 stretch ours / xatlas | charts ours / xatlas |"
-          " time ours: charts + pack (s) | xatlas: charts + pack (s) |")
-    print("|---|---|---|---|---|---|")
+    print("| mesh | coverage ours / xatlas bf | L2 stretch ours / xatlas | L∞ ours | charts ours / xatlas |"
+          " time ours: charts + pack (s) | ours: CPU s, all threads | xatlas: charts + pack (s) | packings |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for name, (_, bf, l2, charts, xt_charts, xt_pack) in XATLAS.items():
         if name not in rows:
-            print(f"| {name} | (missing) | | | | |")
+            print(f"| {name} | (missing) | | | | | | | |")
             continue
         b = rows[name]
         print(f"| {name} | {b['coverage']:.3f} / {bf:.3f} | {b['l2_stretch']:.4f} / {l2:.4f} |"
-              f" {int(b['charts'])} / {charts} | {b['seconds_charts']:.2f} + {b['seconds_pack']:.2f} |"
-              f" {xt_charts} + {xt_pack} |")
+              f" {b['linf_stretch']:.2f} | {int(b['charts'])} / {charts} |"
+              f" {b['seconds_charts']:.2f} + {b['seconds_pack']:.2f} | {b['cpu_seconds']:.2f} | {xt_charts} + {xt_pack} |"
+              f" {int(b['pack_attempts'])} |")
 
 
 if __name__ == "__main__":

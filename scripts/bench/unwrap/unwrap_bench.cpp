@@ -1,8 +1,9 @@
 // Unwrap benchmark on the shared meshes at a 1024² atlas with 2 texels of
-// padding (issue 2's comparison with xatlas): wall time per run, plus the
+// padding (issue 2's comparison with xatlas): wall and CPU time per run, plus the
 // layout's coverage, L2 stretch and chart count as counters. The bunny is
 // scaled ×10 as in the xatlas figures (ours does not depend on units).
 // Run through run.py, which writes the comparison table.
+#include <ctime>
 #include <filesystem>
 #include <string>
 
@@ -27,7 +28,10 @@ void unwrap_mesh(benchmark::State& state, const std::string& name, double scale)
   options.pack.resolution = 1024;
   options.pack.padding = 2;
   lm::atlas::UnwrapReport report;
+  // CPU seconds of every thread: a figure that a loaded machine inflates far less than wall time.
+  const std::clock_t cpu_start = std::clock();
   for (auto _ : state) report = lm::atlas::unwrap(scene, options).report;
+  state.counters["cpu_seconds"] = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   state.counters["coverage"] = report.coverage;
   state.counters["l2_stretch"] = report.l2_stretch;
   state.counters["linf_stretch"] = report.linf_stretch;
