@@ -3,9 +3,10 @@
 // placed largest first at the first free spot in row order (a bitmap
 // first-fit over texel rows; row free counts skip full rows at once),
 // trying 90° steps of both the chart's own orientation and its minimal-area
-// bounding box (PackOptions::quarter_turns), and keeping the placement that reaches least far down. With
-// no density given, the largest density that fits the atlas is found by
-// bisection.
+// bounding box (PackOptions::quarter_turns), and keeping the placement that
+// reaches least far down (occupancy.h answers where a footprint fits). With
+// no density given, the largest density that fits the atlas is searched to
+// within 1%, each try narrowing the bracket by how far it got.
 #pragma once
 
 #include <vector>
