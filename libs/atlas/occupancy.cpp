@@ -70,18 +70,23 @@ bool Occupancy::rows_have_room(const Shape& s, int y) const {
   return true;
 }
 
-// ORs into blocked_ the x at which padded row r (atlas row y - pad + r) meets an occupied texel.
-void Occupancy::or_row_into(const Shape& s, int r, int y) const {
+// ORs into blocked_[words[0], words[1]) the x at which padded row r (atlas
+// row y - pad + r) meets an occupied texel, then narrows `words` to the
+// span of words that still have an unblocked x.
+void Occupancy::or_row_into(const Shape& s, int r, int y, std::array<int, 2>& words) const {
   const int row = y - s.pad + r;
   if (row < 0 || row >= n_) return;
+  constexpr std::uint64_t kFull = ~std::uint64_t(0);
   for (const auto& run : s.padded.rows[r]) {
     const int length = run[1] - run[0] + 1, level = floor_log2(length);
     // Two windows of 2^level columns cover the run: one at its start, one ending at its end.
     const std::uint64_t* window = window_level(row, level);
     const long long start = kLeft + run[0] - s.pad, end = start + length - (1 << level);
-    for (size_t w = 0; w < blocked_.size(); ++w)
-      blocked_[w] |= bits_at(window, 64ll * w + start) | bits_at(window, 64ll * w + end);
+    for (int w = words[0]; w < words[1]; ++w)
+      if (blocked_[w] != kFull) blocked_[w] |= bits_at(window, 64ll * w + start) | bits_at(window, 64ll * w + end);
   }
+  while (words[0] < words[1] && blocked_[words[0]] == kFull) ++words[0];
+  while (words[1] > words[0] && blocked_[words[1] - 1] == kFull) --words[1];
 }
 
 int Occupancy::first_fit_in_row(const Shape& s, int y, int& hint) const {
@@ -89,24 +94,17 @@ int Occupancy::first_fit_in_row(const Shape& s, int y, int& hint) const {
   const int positions = n_ - s.raw.width + 1;
   blocked_.assign(size_t(positions + 63) / 64, 0);
   if (positions % 64) blocked_.back() = ~std::uint64_t(0) << (positions % 64);
-  auto all_blocked = [&] {
-    return std::all_of(blocked_.begin(), blocked_.end(), [](std::uint64_t w) { return w == ~std::uint64_t(0); });
-  };
+  std::array<int, 2> words{0, int(blocked_.size())};
   // The row that blocked the last query most likely blocks this one too.
   hint = std::clamp(hint, 0, s.padded.height - 1);
-  or_row_into(s, hint, y);
-  if (all_blocked()) return -1;
-  for (int r = 0; r < s.padded.height; ++r) {
+  or_row_into(s, hint, y, words);
+  for (int r = 0; r < s.padded.height && words[0] < words[1]; ++r) {
     if (r == hint) continue;
-    or_row_into(s, r, y);
-    if (all_blocked()) {
-      hint = r;
-      return -1;
-    }
+    or_row_into(s, r, y, words);
+    if (words[0] == words[1]) hint = r;
   }
-  for (size_t w = 0; w < blocked_.size(); ++w)
-    if (~blocked_[w]) return int(64 * w) + __builtin_ctzll(~blocked_[w]);
-  return -1;
+  if (words[0] == words[1]) return -1;
+  return 64 * words[0] + __builtin_ctzll(~blocked_[words[0]]);
 }
 
 void Occupancy::update_row(int row) {

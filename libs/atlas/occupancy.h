@@ -10,6 +10,7 @@
 // overlapping power-of-two windows, whatever the run's length.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -46,7 +47,7 @@ class Occupancy {
 
  private:
   bool rows_have_room(const Shape& s, int y) const;
-  void or_row_into(const Shape& s, int r, int y) const;
+  void or_row_into(const Shape& s, int r, int y, std::array<int, 2>& words) const;
   const std::uint64_t* window_level(int row, int level) const;
   std::uint64_t bits_at(const std::uint64_t* row, long long bit) const;
   void update_row(int row);
