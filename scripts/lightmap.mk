@@ -50,9 +50,10 @@ remap_options := $(call options,remap,$(REMAP_OPTS))
 compose_options := $(call options,compose,$(EFFECTS) $(COMPOSE_OPTS))
 
 # Stable names of pass k: pass 1 is gradient.exr, warp.exr, adaptive.gltf,
-# pass1.exr; later passes number their files (gradient2.exr, ...).
-suffix = $(if $(filter 1,$(1)),,$(1))
-layout = $(if $(filter 0,$(1)),$(OUT)/atlas.gltf,$(OUT)/adaptive$(call suffix,$(1)).gltf)
+# pass1.exr; later passes number their files (gradient2.exr, ...). Not named
+# `suffix`: $(call) of a built-in's name runs the built-in.
+pass_suffix = $(if $(filter 1,$(1)),,$(1))
+layout = $(if $(filter 0,$(1)),$(OUT)/atlas.gltf,$(OUT)/adaptive$(call pass_suffix,$(1)).gltf)
 passes := $(shell seq 1 $(PASSES))
 final_layout := $(call layout,$(PASSES))
 final_direct := $(OUT)/pass$(PASSES).exr
@@ -69,13 +70,13 @@ $(OUT)/pass0.exr: $(OUT)/atlas.gltf $(bake_options) $(BIN)/bake
 
 # One modification pass: the lightmap of pass k-1 on layout k-1 gives layout k.
 define modification_pass
-$(OUT)/gradient$(call suffix,$(1)).exr: $(OUT)/pass$(shell echo $$(($(1)-1))).exr $(wavelet_options) $(BIN)/wavelet
+$(OUT)/gradient$(call pass_suffix,$(1)).exr: $(OUT)/pass$(shell echo $$(($(1)-1))).exr $(wavelet_options) $(BIN)/wavelet
 	$$(STAGE) wavelet$(1) $(BIN)/wavelet $$< -o $$@ $(COMMON) $(WAVELET_OPTS)
 
-$(OUT)/warp$(call suffix,$(1)).exr: $(OUT)/gradient$(call suffix,$(1)).exr $(relax_options) $(BIN)/relax
+$(OUT)/warp$(call pass_suffix,$(1)).exr: $(OUT)/gradient$(call pass_suffix,$(1)).exr $(relax_options) $(BIN)/relax
 	$$(STAGE) relax$(1) $(BIN)/relax $$< -o $$@ $(COMMON) $(RELAX_OPTS)
 
-$(call layout,$(1)): $(call layout,$(shell echo $$(($(1)-1)))) $(OUT)/warp$(call suffix,$(1)).exr $(remap_options) $(BIN)/remap
+$(call layout,$(1)): $(call layout,$(shell echo $$(($(1)-1)))) $(OUT)/warp$(call pass_suffix,$(1)).exr $(remap_options) $(BIN)/remap
 	$$(STAGE) remap$(1) $(BIN)/remap $$(word 1,$$^) $$(word 2,$$^) -o $$@ $(COMMON) --report $(OUT)/remap$(1)-report.json $(REMAP_OPTS)
 
 $(OUT)/pass$(1).exr: $(call layout,$(1)) $(bake_options) $(BIN)/bake
