@@ -1,166 +1,327 @@
-#!/usr/bin/env python3
-"""Standard against adaptive lightmaps at the same texel budget (issue 8).
+#!/usr/bin/python3
+"""Standard against adaptive lightmaps at the same texel budget (issue 8), and pictures of every scene (issue 7).
 
-For every scene and resolution this runs the standard pipeline
-(unwrap -> bake) and the adaptive one (... -> wavelet -> relax -> remap ->
-bake, repeated for K passes). Each result is scored by `evaluate` against
-reference irradiance, the adaptive layout with `--compare` against the
-standard one. Every run goes to one CSV row: times, errors overall and at
-transitions, texel densities and ratios. A stage that fails is recorded
-with its one-line error and the sweep goes on. From the standard sweep the
-script interpolates the "texels for equal error": the texel count a
-standard layout would need to match an adaptive layout's error at
-transitions (log-log over resolution).
+From the top of the repository, after scripts/setup (plots need Debian's
+python3-matplotlib: `apt-get install python3-matplotlib`; without it the
+CSVs are still written):
 
-  scripts/bench/evaluate/pipeline_bench.py --bin build/bin --out bench-out \
-      --scenes hard_shadow,soft_shadow,small_occluders --resolutions 256,512,1024 --passes 3
+  scripts/bench/evaluate/pipeline_bench.py
 
-Timings come from one run on a noisy machine: compare ratios, not absolutes.
+is the whole benchmark; it means
+
+  scripts/bench/evaluate/pipeline_bench.py --bin build/bin --work build/bench/pipeline \
+      --results docs/benchmarks --images docs/images \
+      --scenes hard_shadow,soft_shadow,small_occluders,demo --runs 256:3,512:1 \
+      --sweep 128,192,256,384,512,768 --pictures all --points 40000
+
+Experiments, each one CSV in --results:
+- standard_vs_adaptive.csv: per scene and RES:K of --runs, the standard
+  layout (unwrap -> bake) and the adaptive one after k = 1..K passes
+  (... -> wavelet -> relax -> remap -> bake), same RES x RES texels; error
+  overall and at transitions, texel density, ratios to the standard layout,
+  and the pipeline's run time up to that lightmap. stage_times.csv holds
+  every stage's time and peak memory.
+- standard_sweep.csv and equal_error.csv: the standard layout at every
+  --sweep resolution, and the texel count at which its error (at transitions,
+  and overall) equals each adaptive result's, interpolated log-log between
+  sweep points, as a ratio to the adaptive texel count.
+- scenes.csv: every --pictures scene at the first --runs resolution after
+  one pass, with its side-by-side pictures copied to --images as
+  SCENE-compare.png and SCENE-texels.png (scripts/pictures).
+Plots in --results: error_vs_texels.png, error_vs_time.png.
+
+Every lightmap comes from scripts/lightmap.mk (EFFECTS=direct, pipeline
+defaults) in --work/SCENE-RES, and make is incremental: a rerun redoes only
+the stages whose inputs or tool changed (after a rebuilt relax: relax and
+everything after it) and reuses the other stages' recorded times; --fresh
+starts over. A stage that fails is recorded with its one-line error and the
+run goes on. Times come from one run on a shared machine: compare ratios.
 """
 import argparse
 import csv
 import json
 import math
 import os
+import pathlib
+import platform
+import shutil
 import subprocess
 import sys
 import time
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
-FIELDS = ["scene", "resolution", "method", "passes", "status", "seconds", "texels",
-          "rmse", "relative_rmse", "p99", "rmse_transition", "p99_transition", "rmse_elsewhere",
-          "transition_points", "density_transition", "density_elsewhere",
-          "density_ratio_transition", "rmse_ratio_transition", "equal_error_texel_ratio"]
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+MAKEFILE = ROOT / "scripts" / "lightmap.mk"
+METRICS = ["rmse", "relative_rmse", "p99", "rmse_transition", "p99_transition", "rmse_elsewhere",
+           "transition_points", "density_transition", "density_elsewhere",
+           "density_ratio_transition", "density_ratio_elsewhere", "rmse_ratio_transition", "rmse_ratio_all"]
+RUN_FIELDS = ["scene", "resolution", "texels", "method", "passes", "status", "seconds"] + METRICS
+SWEEP_FIELDS = ["scene", "resolution", "texels", "status", "seconds", "rmse", "rmse_transition",
+                "density_transition"]
+EQUAL_FIELDS = ["scene", "resolution", "passes", "metric", "adaptive_rmse", "standard_texels_for_equal_error",
+                "texel_ratio", "note"]
+STAGE_FIELDS = ["scene", "resolution", "stage", "seconds", "peak_rss_kib"]
+SCENE_FIELDS = ["scene", "resolution", "status", "transition_points", "density_standard_transition",
+                "density_adaptive_transition", "density_ratio_transition", "density_ratio_elsewhere",
+                "rmse_ratio_transition", "rmse_ratio_all"]
 
 
-class StageError(Exception):
-    pass
+class Pipeline:
+    """One scene at one resolution: a folder of scripts/lightmap.mk outputs."""
+
+    def __init__(self, args, scene, resolution):
+        self.args, self.scene, self.resolution = args, scene, resolution
+        self.scene_path = ROOT / "scenes" / f"{scene}.gltf"
+        self.out = args.work / f"{scene}-{resolution}"
+
+    def layout(self, k):
+        return self.out / ("atlas.gltf" if k == 0 else f"adaptive{'' if k == 1 else k}.gltf")
+
+    def lightmap(self, k):
+        return self.out / f"pass{k}.exr"
+
+    def make(self, passes, target):
+        """Builds OUT/target with PASSES=passes; returns None or the failed stage's one-line error."""
+        done = subprocess.run(["make", "--no-print-directory", "-s", "-f", str(MAKEFILE),
+                               f"SCENE={self.scene_path}", f"OUT={self.out}", f"BIN={self.args.bin}",
+                               f"RESOLUTION={self.resolution}", f"PASSES={max(passes, 1)}", "EFFECTS=direct",
+                               str(self.out / target)], capture_output=True, text=True)
+        if done.returncode == 0:
+            return None
+        lines = [l for l in done.stderr.splitlines() if l.strip() and not l.startswith("make")]
+        return lines[-1] if lines else f"make exited with {done.returncode}"
+
+    def stages(self):
+        """The recorded stages by name (scripts/stage writes OUT/.stages/NAME.json)."""
+        folder = self.out / ".stages"
+        return {p.stem: json.loads(p.read_text()) for p in folder.glob("*.json")} if folder.is_dir() else {}
+
+    def seconds_up_to(self, k):
+        """Run time of the pipeline up to pass k's lightmap: unwrap, bake, then k times wavelet..bake."""
+        names = ["unwrap", "bake-pass0"] + [f"{s}{j}" for j in range(1, k + 1)
+                                              for s in ("wavelet", "relax", "remap", "bake-pass")]
+        stages = self.stages()
+        return round(sum(stages[n]["seconds"] for n in names), 3) if all(n in stages for n in names) else None
+
+    def evaluate(self, k):
+        """evaluate's JSON for pass k's layout and lightmap, against the standard layout when k > 0."""
+        result = self.out / f"evaluate{k}.json"
+        inputs = [self.args.bin / "evaluate", self.layout(k), self.lightmap(k), self.layout(0), self.lightmap(0)]
+        if result.exists() and all(p.stat().st_mtime < result.stat().st_mtime for p in inputs):
+            return json.loads(result.read_text())
+        command = [str(self.args.bin / "evaluate"), str(self.scene_path), str(self.layout(k)),
+                   str(self.lightmap(k)), "--points", str(self.args.points), "--json", str(result), "--quiet"]
+        if k > 0:
+            command += ["--compare", str(self.layout(0)), str(self.lightmap(0))]
+        done = subprocess.run(command, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise RuntimeError(done.stderr.strip().splitlines()[-1])
+        return json.loads(result.read_text())
 
 
-def run(tools, tool, *args):
-    """Runs one stage; returns its wall time in seconds or raises StageError(one line)."""
-    start = time.perf_counter()
-    done = subprocess.run([tools[tool], *map(str, args), "--quiet"], capture_output=True, text=True)
-    if done.returncode != 0:
-        lines = done.stderr.strip().splitlines()
-        raise StageError(lines[-1] if lines else f"{tool} exited with {done.returncode}")
-    return time.perf_counter() - start
+def metrics(doc):
+    """The CSV's metric columns from one evaluate JSON (layout 0, and the comparison when present)."""
+    layout, comparison = doc["layouts"][0], doc.get("comparison", {})
+    return dict(rmse=layout["all"]["rmse"], relative_rmse=layout["all"]["relative_rmse"], p99=layout["all"]["p99"],
+                rmse_transition=layout["transition"]["rmse"], p99_transition=layout["transition"]["p99"],
+                rmse_elsewhere=layout["elsewhere"]["rmse"], transition_points=doc["transition_points"],
+                density_transition=layout["texel_density"]["transition"],
+                density_elsewhere=layout["texel_density"]["elsewhere"],
+                **{key: comparison.get(key) for key in ("density_ratio_transition", "density_ratio_elsewhere",
+                                                        "rmse_ratio_transition", "rmse_ratio_all")})
 
 
-def score(tools, scene, mesh, lightmap, json_path, points, compare=None):
-    args = [scene, mesh, lightmap, "--points", points, "--json", json_path]
-    if compare:
-        args += ["--compare", *compare]
-    run(tools, "evaluate", *args)
-    with open(json_path) as f:
-        return json.load(f)
-
-
-def row_from(doc, base):
-    layout = doc["layouts"][0]
-    row = dict(base)
-    row.update(status="ok", rmse=layout["all"]["rmse"], relative_rmse=layout["all"]["relative_rmse"],
-               p99=layout["all"]["p99"], rmse_transition=layout["transition"]["rmse"],
-               p99_transition=layout["transition"]["p99"], rmse_elsewhere=layout["elsewhere"]["rmse"],
-               transition_points=doc["transition_points"],
-               density_transition=layout["texel_density"]["transition"],
-               density_elsewhere=layout["texel_density"]["elsewhere"])
-    if "comparison" in doc:
-        row.update(density_ratio_transition=doc["comparison"]["density_ratio_transition"],
-                   rmse_ratio_transition=doc["comparison"]["rmse_ratio_transition"])
-    return row
-
-
-def standard(tools, scene_path, name, res, out, points):
-    base = dict(scene=name, resolution=res, method="standard", passes=0, texels=res * res)
-    layout, lm = os.path.join(out, "atlas.gltf"), os.path.join(out, "pass0.exr")
+def scored_row(pipeline, k, failure):
+    """One CSV row for pass k (0 = standard) of a pipeline whose make run ended with `failure` (or None)."""
+    row = dict(scene=pipeline.scene, resolution=pipeline.resolution, texels=pipeline.resolution ** 2,
+               method="standard" if k == 0 else "adaptive", passes=k)
+    if not pipeline.lightmap(k).exists():
+        return dict(row, status="failed: " + (failure or "no lightmap"))
     try:
-        seconds = run(tools, "unwrap", scene_path, "-o", layout, "--resolution", res)
-        seconds += run(tools, "bake", layout, "-o", lm, "--resolution", res)
-        row = row_from(score(tools, scene_path, layout, lm, os.path.join(out, "eval0.json"), points), base)
-    except StageError as e:
-        return dict(base, status="failed: " + str(e)), None
-    row["seconds"] = round(seconds, 3)
-    return row, seconds
+        row.update(metrics(pipeline.evaluate(k)))
+    except RuntimeError as e:
+        return dict(row, status="failed: " + str(e))
+    return dict(row, status="ok", seconds=pipeline.seconds_up_to(k))
 
 
-def adaptive(tools, scene_path, name, res, out, points, passes, seconds):
+def run_adaptive(pipeline, passes):
+    """Rows for the standard layout and passes 1..K of one scene and resolution, and its stage rows."""
+    start = time.perf_counter()
+    failure = pipeline.make(passes, f"pass{passes}.exr")
+    log(f"{pipeline.scene} {pipeline.resolution}^2 K={passes}: {time.perf_counter() - start:.0f} s, "
+        f"{failure or 'ok'}")
+    rows = [scored_row(pipeline, k, failure) for k in range(passes + 1)]
+    stages = [dict(scene=pipeline.scene, resolution=pipeline.resolution, stage=name, seconds=s["seconds"],
+                   peak_rss_kib=s["peak_rss_kib"]) for name, s in sorted(pipeline.stages().items())]
+    return rows, stages
+
+
+def run_standard(pipeline):
+    start = time.perf_counter()
+    failure = pipeline.make(0, "pass0.exr")
+    log(f"{pipeline.scene} {pipeline.resolution}^2 standard: {time.perf_counter() - start:.0f} s, "
+        f"{failure or 'ok'}")
+    return scored_row(pipeline, 0, failure)
+
+
+def equal_error_texels(sweep, target):
+    """Fewest texels at which the standard layout's error reaches `target`, log-log between sweep points.
+
+    sweep: (texels, rmse) sorted by texels. Returns (texels or None, note)."""
+    if sweep and sweep[0][1] <= target:
+        return None, f"standard error is below it already at {sweep[0][0]} texels"
+    for (t0, e0), (t1, e1) in zip(sweep, sweep[1:]):
+        if e1 <= target < e0:
+            s = (math.log(target) - math.log(e0)) / (math.log(e1) - math.log(e0))
+            return math.exp(math.log(t0) + s * (math.log(t1) - math.log(t0))), ""
+    return None, f"standard error stays above it up to {sweep[-1][0]} texels" if sweep else "no sweep"
+
+
+def equal_error_rows(run_rows, sweep_rows):
     rows = []
-    layout, lm = os.path.join(out, "atlas.gltf"), os.path.join(out, "pass0.exr")
-    for k in range(1, passes + 1):
-        base = dict(scene=name, resolution=res, method="adaptive", passes=k, texels=res * res)
-        gradient, warp = os.path.join(out, f"gradient{k}.exr"), os.path.join(out, f"warp{k}.exr")
-        new_layout, new_lm = os.path.join(out, f"adaptive{k}.gltf"), os.path.join(out, f"pass{k}.exr")
-        try:
-            seconds += run(tools, "wavelet", lm, "-o", gradient)
-            seconds += run(tools, "relax", gradient, "-o", warp)
-            seconds += run(tools, "remap", layout, warp, "-o", new_layout)
-            seconds += run(tools, "bake", new_layout, "-o", new_lm, "--resolution", res)
-            doc = score(tools, scene_path, new_layout, new_lm, os.path.join(out, f"eval{k}.json"), points,
-                        compare=[os.path.join(out, "atlas.gltf"), os.path.join(out, "pass0.exr")])
-        except StageError as e:
-            rows.append(dict(base, status="failed: " + str(e)))
-            break
-        row = row_from(doc, base)
-        row["seconds"] = round(seconds, 3)
-        rows.append(row)
-        layout, lm = new_layout, new_lm
+    for row in run_rows:
+        if row["method"] != "adaptive" or row["status"] != "ok":
+            continue
+        for metric in ("rmse_transition", "rmse"):
+            sweep = sorted((r["texels"], r[metric]) for r in sweep_rows
+                           if r["scene"] == row["scene"] and r["status"] == "ok" and r.get(metric))
+            if not row.get(metric):
+                continue
+            texels, note = equal_error_texels(sweep, row[metric])
+            rows.append(dict(scene=row["scene"], resolution=row["resolution"], passes=row["passes"],
+                             metric=metric, adaptive_rmse=row[metric],
+                             standard_texels_for_equal_error=round(texels) if texels else "",
+                             texel_ratio=round(texels / row["texels"], 3) if texels else "", note=note))
     return rows
 
 
-def equal_error_ratio(rows):
-    """Per adaptive row: texels a standard layout needs for its transition RMSE, over its own texels."""
-    for row in rows:
-        if row["method"] != "adaptive" or row["status"] != "ok" or not row.get("rmse_transition"):
-            continue
-        sweep = sorted((r["texels"], r["rmse_transition"]) for r in rows
-                       if r["scene"] == row["scene"] and r["method"] == "standard" and r["status"] == "ok"
-                       and r.get("rmse_transition"))
-        target = math.log(row["rmse_transition"])
-        for (t0, e0), (t1, e1) in zip(sweep, sweep[1:]):
-            l0, l1 = math.log(e0), math.log(e1)
-            if min(l0, l1) <= target <= max(l0, l1) and l0 != l1:
-                s = (target - l0) / (l1 - l0)
-                texels = math.exp(math.log(t0) + s * (math.log(t1) - math.log(t0)))
-                row["equal_error_texel_ratio"] = round(texels / row["texels"], 3)
-                break
+def picture_row(pipeline, images):
+    """One pass on a scene: its densities, and its pictures copied to `images`."""
+    failure = pipeline.make(1, "pictures.stamp")
+    log(f"{pipeline.scene} {pipeline.resolution}^2 pictures: {failure or 'ok'}")
+    row = dict(scene=pipeline.scene, resolution=pipeline.resolution)
+    if failure:
+        return dict(row, status="failed: " + failure)
+    for picture in ("compare", "texels"):
+        shutil.copyfile(pipeline.out / f"{picture}.png", images / f"{pipeline.scene}-{picture}.png")
+    scored = scored_row(pipeline, 1, None)
+    standard = scored_row(pipeline, 0, None)
+    return dict(row, status=scored["status"], transition_points=scored.get("transition_points"),
+                density_standard_transition=standard.get("density_transition"),
+                density_adaptive_transition=scored.get("density_transition"),
+                **{key: scored.get(key) for key in ("density_ratio_transition", "density_ratio_elsewhere",
+                                                    "rmse_ratio_transition", "rmse_ratio_all")})
+
+
+def plot(results, run_rows, sweep_rows):
+    """error_vs_texels.png and error_vs_time.png, one panel per scene; skipped without matplotlib."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        log("no plots: matplotlib is missing (apt-get install python3-matplotlib)")
+        return
+    scenes = sorted({r["scene"] for r in run_rows})
+    for x_key, x_label, name in (("texels", "texels", "error_vs_texels.png"),
+                                 ("seconds", "pipeline run time, s (one run, shared machine)", "error_vs_time.png")):
+        fig, axes = plt.subplots(1, len(scenes), figsize=(4.2 * len(scenes), 3.8), squeeze=False)
+        for ax, scene in zip(axes[0], scenes):
+            ok = lambda r: r["scene"] == scene and r["status"] == "ok" and r.get(x_key) and r.get("rmse_transition")
+            sweep = sorted((r for r in sweep_rows if ok(r)), key=lambda r: r["texels"])
+            ax.plot([r[x_key] for r in sweep], [r["rmse_transition"] for r in sweep], "o-", color="0.4",
+                    label="standard, at transitions")
+            ax.plot([r[x_key] for r in sweep], [r["rmse"] for r in sweep], "o--", color="0.7",
+                    label="standard, overall")
+            for res in sorted({r["resolution"] for r in run_rows if r["scene"] == scene}):
+                adaptive = [r for r in run_rows if ok(r) and r["method"] == "adaptive" and r["resolution"] == res]
+                ax.plot([r[x_key] for r in adaptive], [r["rmse_transition"] for r in adaptive], "s-",
+                        label=f"adaptive {res}², at transitions")
+                ax.plot([r[x_key] for r in adaptive], [r["rmse"] for r in adaptive], "s:",
+                        label=f"adaptive {res}², overall")
+                for r in adaptive:
+                    ax.annotate(f"K={r['passes']}", (r[x_key], r["rmse_transition"]), fontsize=7,
+                                textcoords="offset points", xytext=(4, 4))
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_title(scene)
+            ax.set_xlabel(x_label)
+            ax.set_ylabel("RMSE, lx")
+            ax.grid(True, which="both", alpha=0.3)
+        axes[0][0].legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(results / name, dpi=90)
+        plt.close(fig)
+
+
+def write_csv(path, fields, rows):
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({k: "" if row.get(k) is None else row[k] for k in fields})
+    log(f"wrote {path}")
+
+
+def machine():
+    cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
+    load = open("/proc/loadavg").read().split()[:3]
+    return f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; {cpu}; {os.cpu_count()} cores; " \
+           f"{platform.platform()}; load average {' '.join(load)}"
+
+
+def log(message):
+    print(message, file=sys.stderr, flush=True)
+
+
+def parse_args():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--bin", type=pathlib.Path, default=ROOT / "build" / "bin", help="folder of the built tools")
+    p.add_argument("--work", type=pathlib.Path, default=ROOT / "build" / "bench" / "pipeline",
+                   help="folder of the pipeline runs")
+    p.add_argument("--results", type=pathlib.Path, default=ROOT / "docs" / "benchmarks", help="CSVs and plots")
+    p.add_argument("--images", type=pathlib.Path, default=ROOT / "docs" / "images", help="pictures per scene")
+    p.add_argument("--scenes", default="hard_shadow,soft_shadow,small_occluders,demo")
+    p.add_argument("--runs", default="256:3,512:1", help="RES:K pairs: resolution and most passes")
+    p.add_argument("--sweep", default="128,192,256,384,512,768", help="standard layout resolutions")
+    p.add_argument("--pictures", default="all", help="scenes to picture, 'all' for scenes/*.gltf, '' for none")
+    p.add_argument("--points", type=int, default=40000, help="evaluate's surface points")
+    p.add_argument("--fresh", action="store_true", help="delete --work first")
+    a = p.parse_args()
+    a.bin, a.work = a.bin.resolve(), a.work.resolve()
+    a.scenes = [s for s in a.scenes.split(",") if s]
+    a.runs = [tuple(map(int, r.split(":"))) for r in a.runs.split(",") if r]
+    a.sweep = [int(r) for r in a.sweep.split(",") if r]
+    a.pictures = sorted(p.stem for p in (ROOT / "scenes").glob("*.gltf")) if a.pictures == "all" \
+        else [s for s in a.pictures.split(",") if s]
+    return a
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--bin", default=os.path.join(ROOT, "build", "bin"), help="folder of the built tools")
-    p.add_argument("--tool", action="append", default=[], metavar="NAME=PATH", help="override one tool's path")
-    p.add_argument("--scenes", default="hard_shadow,soft_shadow,small_occluders")
-    p.add_argument("--resolutions", default="256,512,1024")
-    p.add_argument("--passes", type=int, default=3)
-    p.add_argument("--points", type=int, default=10000)
-    p.add_argument("--out", default="bench-out")
-    a = p.parse_args()
-    tools = {t: os.path.join(a.bin, t) for t in ["unwrap", "bake", "wavelet", "relax", "remap", "evaluate"]}
-    for override in a.tool:
-        name, _, path = override.partition("=")
-        tools[name] = path
-    rows = []
-    for name in a.scenes.split(","):
-        scene_path = os.path.join(ROOT, "scenes", name + ".gltf")
-        for res in map(int, a.resolutions.split(",")):
-            out = os.path.join(a.out, f"{name}-{res}")
-            os.makedirs(out, exist_ok=True)
-            row, seconds = standard(tools, scene_path, name, res, out, a.points)
-            rows.append(row)
-            print(f"{name} {res} standard: {row['status']}", file=sys.stderr)
-            if seconds is not None and a.passes > 0:
-                for r in adaptive(tools, scene_path, name, res, out, a.points, a.passes, seconds):
-                    rows.append(r)
-                    print(f"{name} {res} adaptive K={r['passes']}: {r['status']}", file=sys.stderr)
-    equal_error_ratio(rows)
-    csv_path = os.path.join(a.out, "standard_vs_adaptive.csv")
-    with open(csv_path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=FIELDS)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: r.get(k, "") for k in FIELDS})
-    print(csv_path)
+    a = parse_args()
+    if a.fresh and a.work.exists():
+        shutil.rmtree(a.work)
+    for folder in (a.work, a.results, a.images):
+        folder.mkdir(parents=True, exist_ok=True)
+    started = machine()
+    run_rows, stage_rows = [], []
+    for scene in a.scenes:
+        for res, passes in a.runs:
+            rows, stages = run_adaptive(Pipeline(a, scene, res), passes)
+            run_rows += rows
+            stage_rows += stages
+    run_resolutions = {res for res, _ in a.runs}
+    sweep_rows = [next(r for r in run_rows if r["scene"] == scene and r["resolution"] == res and r["passes"] == 0)
+                  if res in run_resolutions else run_standard(Pipeline(a, scene, res))
+                  for scene in a.scenes for res in a.sweep]
+    scene_rows = [picture_row(Pipeline(a, scene, a.runs[0][0]), a.images) for scene in a.pictures]
+    write_csv(a.results / "standard_vs_adaptive.csv", RUN_FIELDS, run_rows)
+    write_csv(a.results / "stage_times.csv", STAGE_FIELDS, stage_rows)
+    write_csv(a.results / "standard_sweep.csv", SWEEP_FIELDS, sweep_rows)
+    write_csv(a.results / "equal_error.csv", EQUAL_FIELDS, equal_error_rows(run_rows, sweep_rows))
+    write_csv(a.results / "scenes.csv", SCENE_FIELDS, scene_rows)
+    plot(a.results, run_rows, sweep_rows)
+    (a.results / "machine.txt").write_text(f"started: {started}\nfinished: {machine()}\n")
+    log(f"wrote {a.results / 'machine.txt'}")
 
 
 if __name__ == "__main__":
