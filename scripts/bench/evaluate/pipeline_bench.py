@@ -26,9 +26,11 @@ Experiments, each one CSV in --results:
   and overall) equals each adaptive result's, interpolated log-log between
   sweep points, as a ratio to the adaptive texel count.
 - scenes.csv: every --pictures scene at the first --runs resolution after
-  one pass, with its side-by-side pictures copied to --images as
-  SCENE-compare.png and SCENE-texels.png (scripts/pictures).
-Plots in --results: error_vs_texels.png, error_vs_time.png.
+  one pass, with its side-by-side picture copied to --images as
+  SCENE-compare.png (scripts/pictures; the texel grid is in --work's
+  SCENE-RES/texels.png).
+Plots in --results: error_vs_texels.png, error_vs_time.png; summary.md holds
+every table in markdown; machine.txt the date, CPU and load.
 
 Every lightmap comes from scripts/lightmap.mk (EFFECTS=direct, pipeline
 defaults) in --work/SCENE-RES, and make is incremental: a rerun redoes only
@@ -195,14 +197,13 @@ def equal_error_rows(run_rows, sweep_rows):
 
 
 def picture_row(pipeline, images):
-    """One pass on a scene: its densities, and its pictures copied to `images`."""
+    """One pass on a scene: its densities, and its standard/adaptive picture copied to `images`."""
     failure = pipeline.make(1, "pictures.stamp")
     log(f"{pipeline.scene} {pipeline.resolution}^2 pictures: {failure or 'ok'}")
     row = dict(scene=pipeline.scene, resolution=pipeline.resolution)
     if failure:
         return dict(row, status="failed: " + failure)
-    for picture in ("compare", "texels"):
-        shutil.copyfile(pipeline.out / f"{picture}.png", images / f"{pipeline.scene}-{picture}.png")
+    shutil.copyfile(pipeline.out / "compare.png", images / f"{pipeline.scene}-compare.png")
     scored = scored_row(pipeline, 1, None)
     standard = scored_row(pipeline, 0, None)
     return dict(row, status=scored["status"], transition_points=scored.get("transition_points"),
@@ -233,12 +234,15 @@ def plot(results, run_rows, sweep_rows):
             ax.plot([r[x_key] for r in sweep], [r["rmse"] for r in sweep], "o--", color="0.7",
                     label="standard, overall")
             for res in sorted({r["resolution"] for r in run_rows if r["scene"] == scene}):
-                adaptive = [r for r in run_rows if ok(r) and r["method"] == "adaptive" and r["resolution"] == res]
-                ax.plot([r[x_key] for r in adaptive], [r["rmse_transition"] for r in adaptive], "s-",
-                        label=f"adaptive {res}², at transitions")
-                ax.plot([r[x_key] for r in adaptive], [r["rmse"] for r in adaptive], "s:",
-                        label=f"adaptive {res}², overall")
-                for r in adaptive:
+                # From the standard layout at this budget (K = 0) through the passes.
+                passes = sorted((r for r in run_rows if ok(r) and r["resolution"] == res), key=lambda r: r["passes"])
+                if not passes:
+                    continue
+                line, = ax.plot([r[x_key] for r in passes], [r["rmse_transition"] for r in passes], "s-",
+                                label=f"{res}², K = 0..{passes[-1]['passes']}, at transitions")
+                ax.plot([r[x_key] for r in passes], [r["rmse"] for r in passes], "s:", color=line.get_color(),
+                        label=f"{res}², K = 0..{passes[-1]['passes']}, overall")
+                for r in passes[1:]:
                     ax.annotate(f"K={r['passes']}", (r[x_key], r["rmse_transition"]), fontsize=7,
                                 textcoords="offset points", xytext=(4, 4))
             ax.set_xscale("log")
@@ -251,6 +255,58 @@ def plot(results, run_rows, sweep_rows):
         fig.tight_layout()
         fig.savefig(results / name, dpi=90)
         plt.close(fig)
+
+
+def number(value, digits=3, suffix=""):
+    return "–" if value in (None, "") else f"{value:.{digits}g}{suffix}"
+
+
+def markdown_table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    return "\n".join(lines + ["| " + " | ".join(map(str, row)) + " |" for row in rows])
+
+
+def stage_table(stage_rows):
+    """One row per scene and resolution: seconds per stage, passes 1, 2, ... joined by ' / '."""
+    table = []
+    for key in dict.fromkeys((r["scene"], r["resolution"]) for r in stage_rows):
+        stages = {r["stage"]: r for r in stage_rows if (r["scene"], r["resolution"]) == key}
+        seconds = lambda name: number(stages[name]["seconds"], 3) if name in stages else "–"
+        passes = sorted(int(n[len("relax"):]) for n in stages if n.startswith("relax"))
+        per_pass = lambda stage: " / ".join(seconds(f"{stage}{k}") for k in passes)
+        table.append([key[0], f"{key[1]}²", seconds("unwrap"), seconds("bake-pass0"), per_pass("wavelet"),
+                      per_pass("relax"), per_pass("remap"), per_pass("bake-pass"),
+                      number(max(r["peak_rss_kib"] for r in stages.values()) / 1024, 3)])
+    return table
+
+
+def summary(run_rows, equal_rows, scene_rows, stage_rows):
+    """The results as markdown tables (summary.md), to paste into docs/benchmarks.md."""
+    runs = markdown_table(
+        ["scene", "texels", "K", "run time s", "RMSE at transitions lx (× standard)", "RMSE overall lx (×)",
+         "texels/m² at transitions (×)", "status"],
+        [[r["scene"], f"{r['resolution']}²", r["passes"], number(r.get("seconds"), 4),
+          f"{number(r.get('rmse_transition'))} ({number(r.get('rmse_ratio_transition'))})",
+          f"{number(r.get('rmse'))} ({number(r.get('rmse_ratio_all'))})",
+          f"{number(r.get('density_transition'), 4)} ({number(r.get('density_ratio_transition'))})",
+          r["status"]] for r in run_rows])
+    equal = markdown_table(
+        ["scene", "adaptive", "K", "error measure", "adaptive RMSE lx", "standard texels for it", "ratio", "note"],
+        [[r["scene"], f"{r['resolution']}²", r["passes"], r["metric"], number(r["adaptive_rmse"]),
+          r["standard_texels_for_equal_error"] or "–", number(r["texel_ratio"] or None, 3, "×"), r["note"]]
+         for r in equal_rows])
+    scenes = markdown_table(
+        ["scene", "transition points", "texels/m² at transitions, standard → adaptive", "elsewhere ×",
+         "RMSE at transitions ×", "RMSE overall ×", "status"],
+        [[r["scene"], r.get("transition_points", "–"),
+          f"{number(r.get('density_standard_transition'), 4)} → {number(r.get('density_adaptive_transition'), 4)}"
+          f" ({number(r.get('density_ratio_transition'))}×)", number(r.get("density_ratio_elsewhere")),
+          number(r.get("rmse_ratio_transition")), number(r.get("rmse_ratio_all")), r["status"]]
+         for r in scene_rows])
+    stages = markdown_table(["scene", "texels", "unwrap", "bake", "wavelet", "relax", "remap", "bake again",
+                             "peak MiB"], stage_table(stage_rows))
+    return "\n\n".join(["## Standard against adaptive", runs, "## Texels for equal error", equal,
+                         "## Every scene, one pass", scenes, "## Seconds per stage (pass 1 / 2 / 3)", stages]) + "\n"
 
 
 def write_csv(path, fields, rows):
@@ -317,9 +373,11 @@ def main():
     write_csv(a.results / "standard_vs_adaptive.csv", RUN_FIELDS, run_rows)
     write_csv(a.results / "stage_times.csv", STAGE_FIELDS, stage_rows)
     write_csv(a.results / "standard_sweep.csv", SWEEP_FIELDS, sweep_rows)
-    write_csv(a.results / "equal_error.csv", EQUAL_FIELDS, equal_error_rows(run_rows, sweep_rows))
+    equal_rows = equal_error_rows(run_rows, sweep_rows)
+    write_csv(a.results / "equal_error.csv", EQUAL_FIELDS, equal_rows)
     write_csv(a.results / "scenes.csv", SCENE_FIELDS, scene_rows)
     plot(a.results, run_rows, sweep_rows)
+    (a.results / "summary.md").write_text(summary(run_rows, equal_rows, scene_rows, stage_rows))
     (a.results / "machine.txt").write_text(f"started: {started}\nfinished: {machine()}\n")
     log(f"wrote {a.results / 'machine.txt'}")
 
