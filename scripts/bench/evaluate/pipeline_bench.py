@@ -11,11 +11,15 @@ is the whole benchmark; it means
 
   scripts/bench/evaluate/pipeline_bench.py --bin build/bin --work build/bench/pipeline \
       --results docs/benchmarks --images docs/images \
-      --scenes hard_shadow,soft_shadow,small_occluders,demo --runs 256:3,512:1 \
-      --sweep 128,192,256,384,512,768 --pictures all --points 40000
+      --scenes hard_shadow,soft_shadow,small_occluders,demo \
+      --runs hard_shadow@256:3,soft_shadow@256:3,small_occluders@256:2,demo@256:2,hard_shadow@512:1 \
+      --sweep 128,192,256,384,512,768,1024 --pictures all --picture-resolution 256 --points 40000
+
+and took about 75 min on the shared 2-core machine at load 12-16, nearly
+all of it in relax (docs/benchmarks.md gives the time per configuration).
 
 Experiments, each one CSV in --results:
-- standard_vs_adaptive.csv: per scene and RES:K of --runs, the standard
+- standard_vs_adaptive.csv: per scene and [SCENE@]RES:K of --runs, the standard
   layout (unwrap -> bake) and the adaptive one after k = 1..K passes
   (... -> wavelet -> relax -> remap -> bake), same RES x RES texels; error
   overall and at transitions, texel density, ratios to the standard layout,
@@ -25,8 +29,8 @@ Experiments, each one CSV in --results:
   --sweep resolution, and the texel count at which its error (at transitions,
   and overall) equals each adaptive result's, interpolated log-log between
   sweep points, as a ratio to the adaptive texel count.
-- scenes.csv: every --pictures scene at the first --runs resolution after
-  one pass, with its side-by-side picture copied to --images as
+- scenes.csv: every --pictures scene at --picture-resolution after one
+  pass, with its side-by-side picture copied to --images as
   SCENE-compare.png (scripts/pictures; the texel grid is in --work's
   SCENE-RES/texels.png).
 Plots in --results: error_vs_texels.png, error_vs_time.png; summary.md holds
@@ -51,6 +55,8 @@ import subprocess
 import sys
 import time
 
+# What fitted in one session on the shared 2-core machine (relax takes 1-10 min per pass at 256²).
+DEFAULT_RUNS = "hard_shadow@256:3,soft_shadow@256:3,small_occluders@256:2,demo@256:2,hard_shadow@512:1"
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 MAKEFILE = ROOT / "scripts" / "lightmap.mk"
 METRICS = ["rmse", "relative_rmse", "p99", "rmse_transition", "p99_transition", "rmse_elsewhere",
@@ -329,6 +335,18 @@ def log(message):
     print(message, file=sys.stderr, flush=True)
 
 
+def parse_run(text):
+    """'[SCENE@]RES:K' -> (SCENE or None, RES, K)."""
+    scene, _, run = text.rpartition("@")
+    res, passes = map(int, run.split(":"))
+    return scene or None, res, passes
+
+
+def runs_of(runs, scene):
+    """(RES, K) of the runs that apply to one scene."""
+    return [(res, passes) for only, res, passes in runs if only in (None, scene)]
+
+
 def parse_args():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--bin", type=pathlib.Path, default=ROOT / "build" / "bin", help="folder of the built tools")
@@ -337,15 +355,17 @@ def parse_args():
     p.add_argument("--results", type=pathlib.Path, default=ROOT / "docs" / "benchmarks", help="CSVs and plots")
     p.add_argument("--images", type=pathlib.Path, default=ROOT / "docs" / "images", help="pictures per scene")
     p.add_argument("--scenes", default="hard_shadow,soft_shadow,small_occluders,demo")
-    p.add_argument("--runs", default="256:3,512:1", help="RES:K pairs: resolution and most passes")
-    p.add_argument("--sweep", default="128,192,256,384,512,768", help="standard layout resolutions")
+    p.add_argument("--runs", default=DEFAULT_RUNS,
+                   help="[SCENE@]RES:K, comma-separated: resolution and most passes, for every scene or one")
+    p.add_argument("--sweep", default="128,192,256,384,512,768,1024", help="standard layout resolutions")
     p.add_argument("--pictures", default="all", help="scenes to picture, 'all' for scenes/*.gltf, '' for none")
+    p.add_argument("--picture-resolution", type=int, default=256, help="resolution of the --pictures runs")
     p.add_argument("--points", type=int, default=40000, help="evaluate's surface points")
     p.add_argument("--fresh", action="store_true", help="delete --work first")
     a = p.parse_args()
     a.bin, a.work = a.bin.resolve(), a.work.resolve()
     a.scenes = [s for s in a.scenes.split(",") if s]
-    a.runs = [tuple(map(int, r.split(":"))) for r in a.runs.split(",") if r]
+    a.runs = [parse_run(r) for r in a.runs.split(",") if r]
     a.sweep = [int(r) for r in a.sweep.split(",") if r]
     a.pictures = sorted(p.stem for p in (ROOT / "scenes").glob("*.gltf")) if a.pictures == "all" \
         else [s for s in a.pictures.split(",") if s]
@@ -361,15 +381,14 @@ def main():
     started = machine()
     run_rows, stage_rows = [], []
     for scene in a.scenes:
-        for res, passes in a.runs:
+        for res, passes in runs_of(a.runs, scene):
             rows, stages = run_adaptive(Pipeline(a, scene, res), passes)
             run_rows += rows
             stage_rows += stages
-    run_resolutions = {res for res, _ in a.runs}
     sweep_rows = [next(r for r in run_rows if r["scene"] == scene and r["resolution"] == res and r["passes"] == 0)
-                  if res in run_resolutions else run_standard(Pipeline(a, scene, res))
+                  if res in dict(runs_of(a.runs, scene)) else run_standard(Pipeline(a, scene, res))
                   for scene in a.scenes for res in a.sweep]
-    scene_rows = [picture_row(Pipeline(a, scene, a.runs[0][0]), a.images) for scene in a.pictures]
+    scene_rows = [picture_row(Pipeline(a, scene, a.picture_resolution), a.images) for scene in a.pictures]
     write_csv(a.results / "standard_vs_adaptive.csv", RUN_FIELDS, run_rows)
     write_csv(a.results / "stage_times.csv", STAGE_FIELDS, stage_rows)
     write_csv(a.results / "standard_sweep.csv", SWEEP_FIELDS, sweep_rows)
