@@ -229,6 +229,8 @@ def plot(results, run_rows, sweep_rows):
         log("no plots: matplotlib is missing (apt-get install python3-matplotlib)")
         return
     scenes = sorted({r["scene"] for r in run_rows})
+    if not scenes:
+        return
     for x_key, x_label, name in (("texels", "texels", "error_vs_texels.png"),
                                  ("seconds", "pipeline run time, s (one run, shared machine)", "error_vs_time.png")):
         fig, axes = plt.subplots(1, len(scenes), figsize=(4.2 * len(scenes), 3.8), squeeze=False)
