@@ -177,10 +177,15 @@ def equal_error_texels(sweep, target):
     sweep: (texels, rmse) sorted by texels. Returns (texels or None, note)."""
     if sweep and sweep[0][1] <= target:
         return None, f"standard error is below it already at {sweep[0][0]} texels"
+    rises = []
     for (t0, e0), (t1, e1) in zip(sweep, sweep[1:]):
         if e1 <= target < e0:
             s = (math.log(target) - math.log(e0)) / (math.log(e1) - math.log(e0))
-            return math.exp(math.log(t0) + s * (math.log(t1) - math.log(t0))), ""
+            # Error that grows with texels means noise, not resolution, sets it: the crossing is unreliable.
+            note = f"unreliable: standard error rises from {', '.join(rises)} texels" if rises else ""
+            return math.exp(math.log(t0) + s * (math.log(t1) - math.log(t0))), note
+        if e1 > e0:
+            rises.append(f"{t0} to {t1}")
     return None, f"standard error stays above it up to {sweep[-1][0]} texels" if sweep else "no sweep"
 
 
