@@ -12,7 +12,7 @@ is the whole benchmark; it means
   scripts/bench/evaluate/pipeline_bench.py --bin build/bin --work build/bench/pipeline \
       --results docs/benchmarks --images docs/images \
       --scenes hard_shadow,soft_shadow,small_occluders,demo \
-      --runs hard_shadow@256:3,soft_shadow@256:3,small_occluders@256:2,demo@256:2,hard_shadow@512:1 \
+      --runs 256:3,hard_shadow@512:1 \
       --sweep 128,192,256,384,512,768,1024 --pictures all --picture-resolution 256 --points 40000
 
 and took about 75 min on the shared 2-core machine at load 12-16, nearly
@@ -56,7 +56,7 @@ import sys
 import time
 
 # What fitted in one session on the shared 2-core machine (relax takes 1-10 min per pass at 256²).
-DEFAULT_RUNS = "hard_shadow@256:3,soft_shadow@256:3,small_occluders@256:2,demo@256:2,hard_shadow@512:1"
+DEFAULT_RUNS = "256:3,hard_shadow@512:1"
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 MAKEFILE = ROOT / "scripts" / "lightmap.mk"
 METRICS = ["rmse", "relative_rmse", "p99", "rmse_transition", "p99_transition", "rmse_elsewhere",
