@@ -293,7 +293,18 @@ def stage_table(stage_rows):
     return table
 
 
-def summary(run_rows, equal_rows, scene_rows, stage_rows):
+def sweep_table(sweep_rows):
+    """Header and rows: one row per scene, the standard layout's RMSE at transitions / overall per resolution."""
+    resolutions = sorted({r["resolution"] for r in sweep_rows})
+    rows = []
+    for scene in dict.fromkeys(r["scene"] for r in sweep_rows):
+        by_res = {r["resolution"]: r for r in sweep_rows if r["scene"] == scene}
+        rows.append([scene] + [f"{number(by_res[res].get('rmse_transition'))} / {number(by_res[res].get('rmse'))}"
+                               if res in by_res else "–" for res in resolutions])
+    return ["standard RMSE lx, at transitions / overall"] + [f"{res}²" for res in resolutions], rows
+
+
+def summary(run_rows, sweep_rows, equal_rows, scene_rows, stage_rows):
     """The results as markdown tables (summary.md), to paste into docs/benchmarks.md."""
     runs = markdown_table(
         ["scene", "texels", "K", "run time s", "RMSE at transitions lx (× standard)", "RMSE overall lx (×)",
@@ -318,7 +329,8 @@ def summary(run_rows, equal_rows, scene_rows, stage_rows):
          for r in scene_rows])
     stages = markdown_table(["scene", "texels", "unwrap", "bake", "wavelet", "relax", "remap", "bake again",
                              "peak MiB"], stage_table(stage_rows))
-    return "\n\n".join(["## Standard against adaptive", runs, "## Texels for equal error", equal,
+    return "\n\n".join(["## Standard against adaptive", runs, "## Standard sweep",
+                         markdown_table(*sweep_table(sweep_rows)), "## Texels for equal error", equal,
                          "## Every scene, one pass", scenes, "## Seconds per stage (pass 1 / 2 / 3)", stages]) + "\n"
 
 
@@ -403,7 +415,7 @@ def main():
     write_csv(a.results / "equal_error.csv", EQUAL_FIELDS, equal_rows)
     write_csv(a.results / "scenes.csv", SCENE_FIELDS, scene_rows)
     plot(a.results, run_rows, sweep_rows)
-    (a.results / "summary.md").write_text(summary(run_rows, equal_rows, scene_rows, stage_rows))
+    (a.results / "summary.md").write_text(summary(run_rows, sweep_rows, equal_rows, scene_rows, stage_rows))
     (a.results / "machine.txt").write_text(f"started: {started}\nfinished: {machine()}\n")
     log(f"wrote {a.results / 'machine.txt'}")
 
