@@ -15,8 +15,11 @@ is the whole benchmark; it means
       --runs 256:3,hard_shadow@512:1 \
       --sweep 128,192,256,384,512,768,1024 --pictures all --picture-resolution 256 --points 40000
 
-and took about 75 min on the shared 2-core machine at load 12-16, nearly
-all of it in relax (docs/benchmarks.md gives the time per configuration).
+and takes about 80 min from scratch on the shared 2-core machine at load
+10-16, 95 % of it in relax: per scene at 256^2 with K = 3, hard_shadow 5.5 min,
+soft_shadow 26 min, small_occluders 19.5 min, demo 15 min; hard_shadow at 512^2
+with K = 1 7 min; the standard sweep 2 min, the six other scenes' pictures
+3 min, scoring 1 min (docs/benchmarks.md has the time of every stage).
 
 Experiments, each one CSV in --results:
 - standard_vs_adaptive.csv: per scene and [SCENE@]RES:K of --runs, the standard
@@ -112,7 +115,7 @@ class Pipeline:
 
     def evaluate(self, k):
         """evaluate's JSON for pass k's layout and lightmap, against the standard layout when k > 0."""
-        result = self.out / f"evaluate{k}.json"
+        result = self.out / f"evaluate{k}-{self.args.points}.json"
         inputs = [self.args.bin / "evaluate", self.layout(k), self.lightmap(k), self.layout(0), self.lightmap(0)]
         if result.exists() and all(p.stat().st_mtime < result.stat().st_mtime for p in inputs):
             return json.loads(result.read_text())
