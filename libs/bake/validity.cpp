@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "bake/sampling.h"
 #include "core/random.h"
@@ -34,9 +35,10 @@ bool is_valid_point(const lm::trace::TraceScene& scene, const Geometry& geometry
   orthonormal_basis(point.ng, t, b);
   const Vector3d tu = c * t + s * b, bu = -s * t + c * b;
   const std::vector<Vector3d>& local = local_directions(options.rays);
+  // Every direction leaves on the side of ng, so all rays share one origin.
+  const Vector3d origin = point.p + scene.ray_offset() * point.ng;
+  thread_local std::vector<lm::trace::HitRay> rays(64);  // scratch: no allocation per point
   const int limit = int(options.backface_fraction * options.rays);
-  lm::trace::Ray rays[64];
-  lm::trace::Hit hits[64];
   int back = 0;
   // Batches sized so that a batch without back faces decides "valid":
   // after n rays with no back face, the rest cannot exceed the limit.
@@ -44,14 +46,18 @@ bool is_valid_point(const lm::trace::TraceScene& scene, const Geometry& geometry
     const int n = std::min({options.rays - begin, std::max(1, options.rays - limit - back), 64});
     for (int i = 0; i < n; ++i) {
       const Vector3d& d = local[std::size_t(begin + i)];
-      rays[i].direction = (d.x() * tu + d.y() * bu + d.z() * point.ng).normalized();
-      rays[i].origin = lm::trace::offset_origin(point.p, point.ng, rays[i].direction, scene.ray_offset());
+      rays[std::size_t(i)] = lm::trace::HitRay{};
+      rays[std::size_t(i)].ray = lm::trace::occlusion_ray(origin, d.x() * tu + d.y() * bu + d.z() * point.ng,
+                                                          std::numeric_limits<double>::infinity());
     }
-    scene.intersect(rays, hits, std::size_t(n));
+    scene.intersect(rays.data(), std::size_t(n));
     rays_traced += std::uint64_t(n);
     for (int i = 0; i < n; ++i) {
-      const auto prim = std::size_t(hits[i].primitive);
-      if (hits[i].found && !geometry.double_sided[prim] && geometry.face_normal[prim].dot(rays[i].direction) > 0.0) {
+      const lm::trace::HitRay& r = rays[std::size_t(i)];
+      if (!lm::trace::is_hit(r)) continue;
+      const auto prim = std::size_t(r.primitive);
+      if (!geometry.double_sided[prim] &&
+          geometry.face_normal[prim].dot(Vector3d(r.ray.dir_x, r.ray.dir_y, r.ray.dir_z)) > 0.0) {
         ++back;
       }
     }

@@ -15,6 +15,10 @@ namespace lm::trace {
 static_assert(sizeof(OcclusionRay) == sizeof(RTCRay), "OcclusionRay must match RTCRay");
 static_assert(offsetof(OcclusionRay, tfar) == offsetof(RTCRay, tfar), "OcclusionRay must match RTCRay");
 static_assert(offsetof(OcclusionRay, flags) == offsetof(RTCRay, flags), "OcclusionRay must match RTCRay");
+static_assert(sizeof(HitRay) == sizeof(RTCRayHit), "HitRay must match RTCRayHit");
+static_assert(offsetof(HitRay, ng_x) == offsetof(RTCRayHit, hit.Ng_x), "HitRay must match RTCRayHit");
+static_assert(offsetof(HitRay, primitive) == offsetof(RTCRayHit, hit.primID), "HitRay must match RTCRayHit");
+static_assert(offsetof(HitRay, geometry) == offsetof(RTCRayHit, hit.geomID), "HitRay must match RTCRayHit");
 
 namespace {
 
@@ -48,6 +52,16 @@ RTCRay to_rtc(const Ray& ray) {
   r.tfar = std::isinf(ray.tfar) ? std::numeric_limits<float>::infinity() : float(ray.tfar);
   r.mask = 0xffffffffu;
   return r;
+}
+
+// The logged form of a traced ray (RayLog keeps one type of closest-hit ray).
+Ray ray_of(const OcclusionRay& r) {
+  Ray ray;
+  ray.origin = Vector3d(r.org_x, r.org_y, r.org_z);
+  ray.direction = Vector3d(r.dir_x, r.dir_y, r.dir_z);
+  ray.tnear = r.tnear;
+  ray.tfar = r.tfar;
+  return ray;
 }
 
 }  // namespace
@@ -141,36 +155,16 @@ Hit TraceScene::intersect(const Ray& ray) const {
   return hit;
 }
 
-void TraceScene::intersect(const Ray* rays, Hit* hits, std::size_t count) const {
+void TraceScene::intersect(HitRay* rays, std::size_t count) const {
   if (count == 0) return;
   if (log_) {
     std::lock_guard<std::mutex> lock(log_->mutex);
-    log_->closest.insert(log_->closest.end(), rays, rays + count);
+    for (std::size_t i = 0; i < count; ++i) log_->closest.push_back(ray_of(rays[i].ray));
   }
-  constexpr std::size_t kStream = 16;
-  RTCRayHit batch[kStream];
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-  for (std::size_t begin = 0; begin < count; begin += kStream) {
-    const std::size_t n = std::min(kStream, count - begin);
-    for (std::size_t i = 0; i < n; ++i) {
-      batch[i].ray = to_rtc(rays[begin + i]);
-      batch[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      batch[i].hit.primID = RTC_INVALID_GEOMETRY_ID;
-    }
-    rtcIntersect1M(impl_->scene, &context, batch, unsigned(n), sizeof(RTCRayHit));
-    for (std::size_t i = 0; i < n; ++i) {
-      Hit& hit = hits[begin + i];
-      hit = Hit{};
-      if (batch[i].hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-      hit.found = true;
-      hit.t = batch[i].ray.tfar;
-      hit.primitive = int(batch[i].hit.primID);
-      hit.u = batch[i].hit.u;
-      hit.v = batch[i].hit.v;
-    }
-  }
+  rtcIntersect1M(impl_->scene, &context, reinterpret_cast<RTCRayHit*>(rays), unsigned(count), sizeof(HitRay));
 }
 
 bool TraceScene::occluded(const Ray& ray) const {

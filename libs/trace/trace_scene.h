@@ -50,6 +50,19 @@ inline bool is_blocked(const OcclusionRay& ray) { return ray.tfar < 0.0f; }
 /// An occlusion ray from `origin` along unit `direction` over [0, tfar].
 OcclusionRay occlusion_ray(const Vector3d& origin, const Vector3d& direction, double tfar);
 
+/// A closest-hit ray laid out exactly as Embree's RTCRayHit, so that streams
+/// of them go to rtcIntersect1M without copying or converting. After
+/// tracing, `ray.tfar` is the hit distance and `primitive` the row of F, or
+/// kNoHit for a miss (is_hit()).
+struct alignas(16) HitRay {
+  static constexpr unsigned kNoHit = 0xffffffffu;
+  OcclusionRay ray;
+  float ng_x = 0, ng_y = 0, ng_z = 0, u = 0, v = 0;
+  unsigned primitive = kNoHit, geometry = kNoHit, instance = kNoHit;
+};
+
+inline bool is_hit(const HitRay& r) { return r.geometry != HitRay::kNoHit; }
+
 /// Every ray a scene traced, for replaying them in a bare Embree loop
 /// (scripts/bench/bake). Filled under a lock: for benchmarks, not for bakes.
 struct RayLog {
@@ -74,8 +87,9 @@ class TraceScene {
   TraceScene& operator=(const TraceScene&) = delete;
 
   Hit intersect(const Ray& ray) const;
-  /// Closest hits of `count` rays in one stream (rtcIntersect1M); hits[i] for rays[i].
-  void intersect(const Ray* rays, Hit* hits, std::size_t count) const;
+  /// Closest hits of `count` rays in one stream (rtcIntersect1M), written
+  /// into the rays themselves; each ray's `primitive` and `geometry` must be kNoHit.
+  void intersect(HitRay* rays, std::size_t count) const;
   bool occluded(const Ray& ray) const;
   /// Traces `count` occlusion rays in one stream (rtcOccluded1M); `coherent`
   /// tells Embree the rays share origins or directions (a tile towards one light).

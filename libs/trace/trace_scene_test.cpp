@@ -130,14 +130,19 @@ TEST(TraceScene, ClosestHitStreamAgreesWithSingleRays) {
     ray.origin = Vector3d(2 * rng.uniform() - 1, 2 * rng.uniform() - 1, 0.0);
     ray.direction = Vector3d(rng.uniform() - 0.5, rng.uniform() - 0.5, 1.0).normalized();
   }
-  std::vector<Hit> hits(rays.size());
-  scene.intersect(rays.data(), hits.data(), rays.size());
+  std::vector<lm::trace::HitRay> stream(rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    stream[i].ray = lm::trace::occlusion_ray(rays[i].origin, rays[i].direction, rays[i].tfar);
+  }
+  scene.intersect(stream.data(), stream.size());
   int found = 0;
   for (std::size_t i = 0; i < rays.size(); ++i) {
     const Hit single = scene.intersect(rays[i]);
-    EXPECT_EQ(hits[i].found, single.found) << i;
-    EXPECT_EQ(hits[i].primitive, single.primitive) << i;
-    EXPECT_FLOAT_EQ(float(hits[i].t), float(single.t)) << i;
+    EXPECT_EQ(lm::trace::is_hit(stream[i]), single.found) << i;
+    if (single.found) {
+      EXPECT_EQ(int(stream[i].primitive), single.primitive) << i;
+      EXPECT_FLOAT_EQ(stream[i].ray.tfar, float(single.t)) << i;
+    }
     found += single.found;
   }
   EXPECT_GT(found, 40);
