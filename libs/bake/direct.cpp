@@ -37,6 +37,21 @@ OcclusionRay shadow_ray(const TraceScene& scene, const SurfacePoint& point, cons
   return lm::trace::occlusion_ray(origin, to_target / length, std::max(0.0, length - margin));
 }
 
+// The shadow ray from `point` to the light point at offset `w` (from p) on
+// an emitter with unit normal `light_normal`: from the offset origin, its
+// unnormalised direction reaching the point at t = 1 (Embree takes any
+// length), stopped short as shadow_ray() does. Written without a square
+// root except at grazing angles, since it runs once per area-light sample.
+OcclusionRay area_shadow_ray(const SurfacePoint& point, const Vector3d& w, const Vector3d& light_normal, double eps) {
+  const Vector3d origin = lm::trace::offset_origin(point.p, point.ng, w, eps);
+  const Vector3d to_target = point.p + w - origin;
+  // Stop eps / max(cosθ′, 0.01) short of the target, in units of |to_target|.
+  const double along = -light_normal.dot(to_target), length2 = to_target.squaredNorm();
+  const double scaled_cos = along * along >= 1e-4 * length2 ? along : 0.01 * std::sqrt(length2);
+  OcclusionRay ray = lm::trace::occlusion_ray(origin, to_target, std::max(0.0, 1.0 - eps / scaled_cos));
+  return ray;
+}
+
 void add_punctual(const LightSet& lights, const TraceScene& scene, const std::vector<SurfacePoint>& points,
                   std::size_t begin, std::size_t end, const Bounds& box, std::vector<Vector3d>& E,
                   DirectStats& stats) {
@@ -64,46 +79,76 @@ void add_punctual(const LightSet& lights, const TraceScene& scene, const std::ve
 
 // Per-point state of the visibility estimate for area lights.
 struct Visibility {
-  Vector3d unshadowed{0, 0, 0};
   Vector3d sum_f{0, 0, 0}, sum_fv{0, 0, 0};
   int visible = 0, blocked = 0;
   std::uint32_t shift_x = 0, shift_y = 0;
+};
+
+// The shadow rays of one pass over area-light samples and, per ray, its
+// point (index into the batch) and unshadowed estimate f. Kept per thread
+// and reused, so that passes allocate nothing once warm.
+struct AreaPass {
+  std::vector<OcclusionRay> rays;
+  std::vector<std::uint32_t> owner;
+  std::vector<Vector3d> f;
+  void clear() { rays.clear(); owner.clear(); f.clear(); }
 };
 
 void trace_area_samples(const LightSet& lights, const AreaLightPicker& picker, const TraceScene& scene,
                         const std::vector<SurfacePoint>& points, const std::vector<std::size_t>& which,
                         int first, int last, std::vector<Visibility>& vis, std::size_t begin,
                         DirectStats& stats) {
-  std::vector<OcclusionRay> rays;
-  std::vector<std::pair<std::size_t, Vector3d>> pending;
-  rays.reserve(which.size() * std::size_t(last - first));
-  pending.reserve(rays.capacity());
+  thread_local AreaPass pass;
+  pass.clear();
+  const double eps = scene.ray_offset();
   for (std::size_t i : which) {
     Visibility& v = vis[i - begin];
+    const SurfacePoint& point = points[i];
     for (int s = first; s < last; ++s) {
       Eigen::Vector2d u = sample_02(std::uint32_t(s), v.shift_x, v.shift_y);
       double probability = 1.0;
       const AreaLight& light = lights.area[std::size_t(picker.pick(u.x(), probability))];
-      const AreaSample sample = sample_area_light(light, u, points[i].p, points[i].n);
-      if (!(sample.estimate.maxCoeff() > 0.0)) continue;
-      const Vector3d f = sample.estimate / probability;
+      const Vector3d w = area_light_point(light, u) - point.p;
+      const double weight = area_sample_weight(light, w, point.n);
+      if (!(weight > 0.0)) continue;
+      const Vector3d f = light.radiance * (weight / probability);
       v.sum_f += f;
-      rays.push_back(shadow_ray(scene, points[i], sample.direction, sample.distance,
-                                -light.normal.dot(sample.direction)));
-      pending.emplace_back(i, f);
+      pass.rays.push_back(area_shadow_ray(point, w, light.normal, eps));
+      pass.owner.push_back(std::uint32_t(i - begin));
+      pass.f.push_back(f);
     }
   }
-  scene.occluded(rays.data(), rays.size(), true);
-  stats.rays += rays.size();
-  for (std::size_t k = 0; k < rays.size(); ++k) {
-    Visibility& v = vis[pending[k].first - begin];
-    if (lm::trace::is_blocked(rays[k])) {
+  scene.occluded(pass.rays.data(), pass.rays.size(), true);
+  stats.rays += pass.rays.size();
+  for (std::size_t k = 0; k < pass.rays.size(); ++k) {
+    Visibility& v = vis[pass.owner[k]];
+    if (lm::trace::is_blocked(pass.rays[k])) {
       ++v.blocked;
     } else {
       ++v.visible;
-      v.sum_fv += pending[k].second;
+      v.sum_fv += pass.f[k];
     }
   }
+}
+
+// Whether a point can take area light at all (some sample of it has weight),
+// decided cheaply: in front of a reaching emitter and that emitter partly above its horizon.
+bool may_see_area_light(const LightSet& lights, const std::vector<int>& reaching, const SurfacePoint& point) {
+  for (int a : reaching) {
+    const AreaLight& light = lights.area[std::size_t(a)];
+    if ((point.p - light.p0).dot(light.normal) <= 0.0) continue;
+    const double h0 = point.n.dot(light.p0 - point.p), h1 = point.n.dot(light.p1 - point.p),
+                 h2 = point.n.dot(light.p2 - point.p);
+    if (std::max({h0, h1, h2}) > 0.0) return true;
+  }
+  return false;
+}
+
+Vector3d unshadowed_area_irradiance(const LightSet& lights, const std::vector<int>& reaching,
+                                    const SurfacePoint& point) {
+  Vector3d E = Vector3d::Zero();
+  for (int a : reaching) E += area_irradiance(lights.area[std::size_t(a)], point.p, point.n);
+  return E;
 }
 
 void add_area(const LightSet& lights, const TraceScene& scene, const std::vector<SurfacePoint>& points,
@@ -119,9 +164,8 @@ void add_area(const LightSet& lights, const TraceScene& scene, const std::vector
   std::vector<Visibility> vis(end - begin);
   std::vector<std::size_t> lit;
   for (std::size_t i = begin; i < end; ++i) {
+    if (!may_see_area_light(lights, reaching, points[i])) continue;
     Visibility& v = vis[i - begin];
-    for (int a : reaching) v.unshadowed += area_irradiance(lights.area[std::size_t(a)], points[i].p, points[i].n);
-    if (!(v.unshadowed.maxCoeff() > 0.0)) continue;
     Rng rng(seed, keys[i]);
     v.shift_x = std::uint32_t(rng.next_u64());
     v.shift_y = std::uint32_t(rng.next_u64());
@@ -130,6 +174,15 @@ void add_area(const LightSet& lights, const TraceScene& scene, const std::vector
   const int samples = std::max(1, options.samples);
   const int first = options.early_exit_samples > 0 ? std::min(samples, options.early_exit_samples) : samples;
   trace_area_samples(lights, picker, scene, points, lit, 0, first, vis, begin, stats);
+  // A point none of whose first samples had weight is lit only when its exact
+  // unshadowed irradiance says so (the cheap test above lets a few through).
+  lit.erase(std::remove_if(lit.begin(), lit.end(),
+                           [&](std::size_t i) {
+                             const Visibility& v = vis[i - begin];
+                             return v.visible == 0 && v.blocked == 0 &&
+                                    !(unshadowed_area_irradiance(lights, reaching, points[i]).maxCoeff() > 0.0);
+                           }),
+            lit.end());
   std::vector<std::size_t> penumbra;
   for (std::size_t i : lit) {
     const Visibility& v = vis[i - begin];
@@ -141,10 +194,13 @@ void add_area(const LightSet& lights, const TraceScene& scene, const std::vector
     trace_area_samples(lights, picker, scene, points, penumbra, first, samples, vis, begin, stats);
   }
   stats.penumbra_points += penumbra.size();
+  // The exact unshadowed irradiance only where some sample got through (never in umbrae).
   for (std::size_t i : lit) {
     const Visibility& v = vis[i - begin];
+    if (v.visible == 0) continue;
+    const Vector3d unshadowed = unshadowed_area_irradiance(lights, reaching, points[i]);
     for (int c = 0; c < 3; ++c) {
-      if (v.sum_f[c] > 0.0) E[i][c] += v.unshadowed[c] * (v.sum_fv[c] / v.sum_f[c]);
+      if (v.sum_f[c] > 0.0) E[i][c] += unshadowed[c] * (v.sum_fv[c] / v.sum_f[c]);
     }
   }
 }

@@ -102,20 +102,20 @@ Vector3d area_irradiance(const AreaLight& light, const Vector3d& p, const Vector
   return light.radiance * (0.5 * std::abs(sum));
 }
 
+Vector3d area_light_point(const AreaLight& light, const Eigen::Vector2d& u) {
+  const Eigen::Vector2d b = uniform_triangle(u);
+  return (1 - b.x() - b.y()) * light.p0 + b.x() * light.p1 + b.y() * light.p2;
+}
+
 AreaSample sample_area_light(const AreaLight& light, const Eigen::Vector2d& u, const Vector3d& p,
                              const Vector3d& n) {
-  const Eigen::Vector2d b = uniform_triangle(u);
   AreaSample s;
-  s.point = (1 - b.x() - b.y()) * light.p0 + b.x() * light.p1 + b.y() * light.p2;
+  s.point = area_light_point(light, u);
   const Vector3d w = s.point - p;
   s.distance = w.norm();
   if (!(s.distance > 0.0)) return s;
   s.direction = w / s.distance;
-  const double cos_receiver = n.dot(s.direction);
-  const double cos_emitter = -light.normal.dot(s.direction);
-  if (cos_receiver > 0.0 && cos_emitter > 0.0) {
-    s.estimate = light.radiance * (cos_receiver * cos_emitter * light.area / (s.distance * s.distance));
-  }
+  s.estimate = light.radiance * area_sample_weight(light, w, n);
   return s;
 }
 

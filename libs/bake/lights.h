@@ -66,6 +66,20 @@ struct AreaSample {
   Vector3d estimate{0, 0, 0};     ///< L cosθ cosθ' / r² / pdf(area): lux, unshadowed
 };
 
+/// The point of `light` (metres) at uniform sample `u` ∈ [0, 1)² of its area.
+Vector3d area_light_point(const AreaLight& light, const Eigen::Vector2d& u);
+
+/// cosθ·cosθ′·A / r² for the light point at offset `w` = point − p from a
+/// receiver at p with unit normal `n`: the area-sampling estimate per unit
+/// radiance. No square root (the baker evaluates it once per shadow ray);
+/// 0 when the point is behind p's horizon or p is behind the light.
+inline double area_sample_weight(const AreaLight& light, const Vector3d& w, const Vector3d& n) {
+  const double cos_receiver = n.dot(w), cos_emitter = -light.normal.dot(w);
+  if (!(cos_receiver > 0.0 && cos_emitter > 0.0)) return 0.0;
+  const double r2 = w.squaredNorm();
+  return cos_receiver * cos_emitter * light.area / (r2 * r2);
+}
+
 /// Samples barycentrics `u` ∈ [0, 1)² of `light`; the estimate is zero when
 /// the point is behind p's horizon or p is behind the light.
 AreaSample sample_area_light(const AreaLight& light, const Eigen::Vector2d& u, const Vector3d& p, const Vector3d& n);
