@@ -124,9 +124,12 @@ std::vector<Vector3d> integrate(const BakeScene& scene, const BakeOptions& optio
   return {};
 }
 
-void bake_tile(const BakeScene& scene, const TexelCover& cover, const BakeOptions& options, int tx, int ty,
-               Image& lightmap, std::vector<char>& invalid, BakeStats& stats) {
+// Bakes one tile into its own texels; returns its statistics (counted in a
+// local, so that threads never share a cache line of counters).
+BakeStats bake_tile(const BakeScene& scene, const TexelCover& cover, const BakeOptions& options, int tx, int ty,
+                    Image& lightmap, std::vector<char>& invalid) {
   const DenormalsOff denormals_off;
+  BakeStats stats;
   const int x0 = tx * options.tile_size, y0 = ty * options.tile_size;
   const int x1 = std::min(cover.width, x0 + options.tile_size), y1 = std::min(cover.height, y0 + options.tile_size);
   TilePoints tile;
@@ -141,7 +144,7 @@ void bake_tile(const BakeScene& scene, const TexelCover& cover, const BakeOption
       }
     }
   }
-  if (tile.points.empty()) return;
+  if (tile.points.empty()) return stats;
   stats.sample_points += tile.points.size();
   const std::vector<Vector3d> E = integrate(scene, options, tile, stats);
   // Points of a texel are consecutive: average them in order.
@@ -154,6 +157,7 @@ void bake_tile(const BakeScene& scene, const TexelCover& cover, const BakeOption
     for (int c = 0; c < 3; ++c) lightmap.channels[std::size_t(c)].texels[texel] = float(mean[c]);
     begin = end;
   }
+  return stats;
 }
 
 }  // namespace
@@ -212,8 +216,7 @@ BakeResult bake(const BakeScene& scene, const BakeOptions& options, const std::s
   std::atomic<int> done{0};  // only for progress: never decides a value
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& r) {
     for (int t = r.begin(); t != r.end(); ++t) {
-      bake_tile(scene, cover, options, t % tiles_x, t / tiles_x, result.lightmap, invalid,
-                tile_stats[std::size_t(t)]);
+      tile_stats[std::size_t(t)] = bake_tile(scene, cover, options, t % tiles_x, t / tiles_x, result.lightmap, invalid);
       const int finished = ++done;
       if (progress) progress(double(finished) / (tiles_x * tiles_y));
     }

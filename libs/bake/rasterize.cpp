@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <tbb/parallel_for.h>
+
 namespace lm::bake {
 
 using Eigen::Vector2d;
@@ -56,28 +58,56 @@ bool slab_extent(const Vector2d (&v)[3], double y0, double& lo, double& hi, doub
   return lo <= hi;
 }
 
+// Calls visit(texel, t) for every texel of rows [row_begin, row_end) that
+// receiver triangle t overlaps.
 template <typename Visit>
-void for_each_overlap(const Geometry& g, int width, int height, Visit visit) {
+void visit_overlaps(const Geometry& g, int t, int width, int row_begin, int row_end, int height, Visit visit) {
   const Vector2d scale(width, height);
+  const Eigen::Vector3i& f = g.F[std::size_t(t)];
+  const Vector2d v[3] = {g.UV[std::size_t(f[0])].cwiseProduct(scale), g.UV[std::size_t(f[1])].cwiseProduct(scale),
+                         g.UV[std::size_t(f[2])].cwiseProduct(scale)};
+  const Vector2d lo = v[0].cwiseMin(v[1]).cwiseMin(v[2]), hi = v[0].cwiseMax(v[1]).cwiseMax(v[2]);
+  const int y0 = std::max(row_begin, int(std::floor(lo.y())) - 1);
+  const int y1 = std::min(row_end - 1, int(std::floor(hi.y())));
+  for (int y = y0; y <= y1; ++y) {
+    double xlo, xhi, slab_height;
+    if (!slab_extent(v, y, xlo, xhi, slab_height)) continue;
+    const int x0 = std::max(0, int(std::floor(xlo)) - 1), x1 = std::min(width - 1, int(std::floor(xhi)));
+    for (int x = x0; x <= x1; ++x) {
+      // Columns strictly inside the slab's span overlap when the slab piece has height;
+      // the ends (and flat pieces) take the exact test.
+      const bool inside = slab_height > 0 && x > xlo && x + 1 < xhi;
+      if (inside || triangle_overlaps_texel(v[0], v[1], v[2], x, y)) visit(y * width + x, t);
+    }
+  }
+}
+
+// Receiver triangles by band of kBandRows texel rows whose rows they may
+// touch (the rows visit_overlaps would look at), in ascending order.
+constexpr int kBandRows = 16;
+
+std::vector<std::vector<int>> triangles_by_band(const Geometry& g, int height) {
+  std::vector<std::vector<int>> bands(std::size_t((height + kBandRows - 1) / kBandRows));
   for (int t = 0; t < g.triangle_count(); ++t) {
     if (!g.receiver[std::size_t(t)]) continue;
     const Eigen::Vector3i& f = g.F[std::size_t(t)];
-    const Vector2d v[3] = {g.UV[std::size_t(f[0])].cwiseProduct(scale), g.UV[std::size_t(f[1])].cwiseProduct(scale),
-                           g.UV[std::size_t(f[2])].cwiseProduct(scale)};
-    const Vector2d lo = v[0].cwiseMin(v[1]).cwiseMin(v[2]), hi = v[0].cwiseMax(v[1]).cwiseMax(v[2]);
-    const int y0 = std::max(0, int(std::floor(lo.y())) - 1), y1 = std::min(height - 1, int(std::floor(hi.y())));
-    for (int y = y0; y <= y1; ++y) {
-      double xlo, xhi, slab_height;
-      if (!slab_extent(v, y, xlo, xhi, slab_height)) continue;
-      const int x0 = std::max(0, int(std::floor(xlo)) - 1), x1 = std::min(width - 1, int(std::floor(xhi)));
-      for (int x = x0; x <= x1; ++x) {
-        // Columns strictly inside the slab's span overlap when the slab piece has height;
-        // the ends (and flat pieces) take the exact test.
-        const bool inside = slab_height > 0 && x > xlo && x + 1 < xhi;
-        if (inside || triangle_overlaps_texel(v[0], v[1], v[2], x, y)) visit(y * width + x, t);
-      }
-    }
+    const double lo = std::min({g.UV[std::size_t(f[0])].y(), g.UV[std::size_t(f[1])].y(), g.UV[std::size_t(f[2])].y()});
+    const double hi = std::max({g.UV[std::size_t(f[0])].y(), g.UV[std::size_t(f[1])].y(), g.UV[std::size_t(f[2])].y()});
+    const int y0 = std::max(0, int(std::floor(lo * height)) - 1), y1 = std::min(height - 1, int(std::floor(hi * height)));
+    for (int b = y0 / kBandRows; b <= y1 / kBandRows && y0 <= y1; ++b) bands[std::size_t(b)].push_back(t);
   }
+  return bands;
+}
+
+// Runs visit(texel, t) over every overlap, bands of rows in parallel (each
+// band writes only its own texels) and, within a band, triangles in ascending order.
+template <typename Visit>
+void for_each_overlap(const Geometry& g, const std::vector<std::vector<int>>& bands, int width, int height,
+                      Visit visit) {
+  tbb::parallel_for(std::size_t(0), bands.size(), [&](std::size_t b) {
+    const int row_begin = int(b) * kBandRows, row_end = std::min(height, row_begin + kBandRows);
+    for (int t : bands[b]) visit_overlaps(g, t, width, row_begin, row_end, height, visit);
+  });
 }
 
 // Barycentrics (b1, b2) of the point of triangle t nearest to `q` in UV
@@ -120,11 +150,12 @@ TexelCover rasterize(const Geometry& geometry, int width, int height) {
   cover.width = width;
   cover.height = height;
   cover.offsets.assign(std::size_t(width) * std::size_t(height) + 1, 0);
-  for_each_overlap(geometry, width, height, [&](int texel, int) { ++cover.offsets[std::size_t(texel) + 1]; });
+  const std::vector<std::vector<int>> bands = triangles_by_band(geometry, height);
+  for_each_overlap(geometry, bands, width, height, [&](int texel, int) { ++cover.offsets[std::size_t(texel) + 1]; });
   for (std::size_t i = 1; i < cover.offsets.size(); ++i) cover.offsets[i] += cover.offsets[i - 1];
   cover.triangles.resize(std::size_t(cover.offsets.back()));
   std::vector<int> next(cover.offsets.begin(), cover.offsets.end() - 1);
-  for_each_overlap(geometry, width, height,
+  for_each_overlap(geometry, bands, width, height,
                    [&](int texel, int t) { cover.triangles[std::size_t(next[std::size_t(texel)]++)] = t; });
   return cover;
 }
