@@ -179,12 +179,7 @@ BakeScene prepare(const lm::scene::Scene& scene, const std::string& path) {
   BakeScene out;
   out.geometry = flatten_scene(scene, path);
   out.lights = collect_lights(scene, out.geometry);
-  const Geometry& g = out.geometry;
-  lm::trace::TraceScene::Positions V(Eigen::Index(g.P.size()), 3);
-  for (std::size_t i = 0; i < g.P.size(); ++i) V.row(Eigen::Index(i)) = g.P[i].cast<float>().transpose();
-  lm::trace::TraceScene::Triangles F(Eigen::Index(g.F.size()), 3);
-  for (std::size_t i = 0; i < g.F.size(); ++i) F.row(Eigen::Index(i)) = g.F[i].transpose();
-  out.trace = std::make_unique<lm::trace::TraceScene>(V, F);
+  out.trace = lm::trace::make_trace_scene(out.geometry);
   return out;
 }
 

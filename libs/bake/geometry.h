@@ -1,7 +1,7 @@
 // The scene as the baker sees it: every triangle of every mesh in world
-// space, with its lightmap UVs, shading normals and material terms
-// (CONVENTIONS.md "Scenes and meshes"). Built once from lm::scene::Scene;
-// triangle t here is primitive t of the trace scene.
+// space (lm::trace::world_triangles), with its lightmap UVs, shading normals
+// and material terms (CONVENTIONS.md "Scenes and meshes"). Built once from
+// lm::scene::Scene; triangle t here is primitive t of the trace scene.
 #pragma once
 
 #include <string>
@@ -10,31 +10,20 @@
 #include <Eigen/Core>
 
 #include "scene/scene.h"
+#include "trace/world_triangles.h"
 
 namespace lm::bake {
 
 using Vector2d = Eigen::Vector2d;
 using Vector3d = Eigen::Vector3d;
 
-struct Geometry {
-  std::vector<Vector3d> P;   ///< #V world positions, metres
-  std::vector<Vector3d> N;   ///< #V world unit shading normals
-  std::vector<Vector2d> UV;  ///< #V lightmap UVs (TEXCOORD_1); zero for non-receivers
-  std::vector<Eigen::Vector3i> F;  ///< #F triangles into P, counter-clockwise = front
-  std::vector<Vector3d> face_normal;  ///< #F unit geometric normals (zero when degenerate)
-  std::vector<double> area;           ///< #F areas, m²
-  std::vector<int> mesh;              ///< #F index of the scene mesh
+/// The world triangles (trace::world_triangles) with the baker's material terms.
+struct Geometry : lm::trace::WorldTriangles {
   std::vector<Vector3d> albedo;       ///< #F diffuse albedo
   std::vector<Vector3d> emission;     ///< #F radiance, nits (zero for receivers)
   std::vector<char> double_sided;     ///< #F material is double sided
   std::vector<char> receiver;         ///< #F gets lightmap texels
   Vector3d lower{0, 0, 0}, upper{0, 0, 0};  ///< bounding box, metres
-
-  int triangle_count() const { return int(F.size()); }
-  /// World point at barycentrics (b1, b2) of triangle t.
-  Vector3d point(int t, double b1, double b2) const;
-  /// Unit shading normal at barycentrics (b1, b2) of triangle t.
-  Vector3d normal(int t, double b1, double b2) const;
 };
 
 /// Flattens `scene` into world-space triangles. Every receiver mesh must

@@ -4,6 +4,7 @@
 
 #include "bake/sampling.h"
 #include "core/random.h"
+#include "trace/world_triangles.h"
 
 namespace lm::evaluate {
 
@@ -14,20 +15,9 @@ namespace {
 
 constexpr double kDefaultRadiusFraction = 0.005;
 
+// Every triangle of the scene occludes.
 std::unique_ptr<lm::trace::TraceScene> occluder_scene(const lm::scene::Scene& scene) {
-  std::vector<Vector3d> P;
-  std::vector<Eigen::Vector3i> F;
-  for (const lm::scene::Mesh& mesh : scene.meshes) {
-    const int base = int(P.size());
-    const lm::scene::MatrixX3d W = lm::scene::world_positions(mesh);
-    for (Eigen::Index v = 0; v < W.rows(); ++v) P.push_back(W.row(v).transpose());
-    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) F.push_back(mesh.F.row(f).transpose().array() + base);
-  }
-  lm::trace::TraceScene::Positions V(Eigen::Index(P.size()), 3);
-  lm::trace::TraceScene::Triangles T(Eigen::Index(F.size()), 3);
-  for (std::size_t i = 0; i < P.size(); ++i) V.row(Eigen::Index(i)) = P[i].cast<float>().transpose();
-  for (std::size_t i = 0; i < F.size(); ++i) T.row(Eigen::Index(i)) = F[i].transpose();
-  return std::make_unique<lm::trace::TraceScene>(V, T);
+  return lm::trace::make_trace_scene(lm::trace::world_triangles(scene));
 }
 
 // Unit tangents (t, b) of the plane with unit normal n.
@@ -58,25 +48,23 @@ lm::trace::Ray light_ray(const Vector3d& p, const Vector3d& ng, const bake::Punc
 }  // namespace
 
 std::vector<bake::AreaLight> area_lights(const lm::scene::Scene& scene) {
+  lm::trace::WorldFilter emitters;
+  emitters.mesh = [&](const lm::scene::Mesh& mesh) { return scene.material_of(mesh).is_emitter(); };
+  emitters.skip_degenerate = true;
+  const lm::trace::WorldTriangles w = lm::trace::world_triangles(scene, emitters);
   std::vector<bake::AreaLight> lights;
-  for (const lm::scene::Mesh& mesh : scene.meshes) {
-    const lm::scene::Material& material = scene.material_of(mesh);
-    if (!material.is_emitter()) continue;
-    const lm::scene::MatrixX3d W = lm::scene::world_positions(mesh);
-    const lm::scene::MatrixX3i F = lm::scene::world_faces(mesh);
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      bake::AreaLight light;
-      light.p0 = W.row(F(f, 0)).transpose();
-      light.p1 = W.row(F(f, 1)).transpose();
-      light.p2 = W.row(F(f, 2)).transpose();
-      const Vector3d cross = (light.p1 - light.p0).cross(light.p2 - light.p0);
-      if (!(cross.norm() > 0)) continue;
-      light.normal = cross.normalized();
-      light.area = 0.5 * cross.norm();
-      light.radiance = material.emission;
-      light.power = M_PI * bake::luminance(material.emission) * light.area;
-      lights.push_back(light);
-    }
+  for (int t = 0; t < w.triangle_count(); ++t) {
+    const Eigen::Vector3i& f = w.F[std::size_t(t)];
+    const Vector3d& emission = scene.material_of(scene.meshes[std::size_t(w.mesh[std::size_t(t)])]).emission;
+    bake::AreaLight light;
+    light.p0 = w.P[std::size_t(f[0])];
+    light.p1 = w.P[std::size_t(f[1])];
+    light.p2 = w.P[std::size_t(f[2])];
+    light.normal = w.face_normal[std::size_t(t)];
+    light.area = w.area[std::size_t(t)];
+    light.radiance = emission;
+    light.power = M_PI * bake::luminance(emission) * light.area;
+    lights.push_back(light);
   }
   return lights;
 }

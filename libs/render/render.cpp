@@ -9,37 +9,22 @@
 #include "core/bilinear.h"
 #include "core/error.h"
 #include "trace/trace_scene.h"
+#include "trace/world_triangles.h"
 
 namespace lm::render {
 namespace {
 
-// Every mesh's world triangles in one trace scene, with the way back from a
-// hit's primitive id to its mesh and triangle.
+// Every mesh's world triangles in one trace scene; a hit's primitive is a
+// row of `triangles` (its mesh, and its corners for the lightmap UVs).
 struct SceneGeometry {
+  trace::WorldTriangles triangles;
   std::unique_ptr<trace::TraceScene> trace;
-  std::vector<int> mesh_of;      ///< per primitive
-  std::vector<int> triangle_of;  ///< per primitive
 };
 
 SceneGeometry scene_geometry(const scene::Scene& scene) {
-  Eigen::Index vertices = 0, triangles = 0;
-  for (const scene::Mesh& mesh : scene.meshes) vertices += mesh.V.rows(), triangles += mesh.F.rows();
-  trace::TraceScene::Positions V(vertices, 3);
-  trace::TraceScene::Triangles F(triangles, 3);
   SceneGeometry geometry;
-  Eigen::Index v0 = 0, f0 = 0;
-  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
-    const scene::Mesh& mesh = scene.meshes[m];
-    V.middleRows(v0, mesh.V.rows()) = scene::world_positions(mesh).cast<float>();
-    F.middleRows(f0, mesh.F.rows()) = mesh.F.array() + int(v0);
-    for (Eigen::Index t = 0; t < mesh.F.rows(); ++t) {
-      geometry.mesh_of.push_back(int(m));
-      geometry.triangle_of.push_back(int(t));
-    }
-    v0 += mesh.V.rows();
-    f0 += mesh.F.rows();
-  }
-  geometry.trace = std::make_unique<trace::TraceScene>(V, F);
+  geometry.triangles = trace::world_triangles(scene);
+  geometry.trace = trace::make_trace_scene(geometry.triangles);
   return geometry;
 }
 
@@ -52,13 +37,11 @@ double texel_border_distance(const Eigen::Vector2d& uv, const Image& lightmap) {
 
 Eigen::Vector3d shade(const scene::Scene& scene, const SceneGeometry& geometry, const trace::Hit& hit,
                       const Image& lightmap, const int rgb[3], const RenderOptions& options) {
-  const scene::Mesh& mesh = scene.meshes[std::size_t(geometry.mesh_of[std::size_t(hit.primitive)])];
+  const scene::Mesh& mesh = scene.meshes[std::size_t(geometry.triangles.mesh[std::size_t(hit.primitive)])];
   const scene::Material& material = scene.material_of(mesh);
   if (material.is_emitter()) return material.emission;
   if (!mesh.has_lightmap_uvs()) return Eigen::Vector3d::Zero();
-  const auto f = mesh.F.row(geometry.triangle_of[std::size_t(hit.primitive)]);
-  const Eigen::Vector2d uv = (1 - hit.u - hit.v) * mesh.UV1.row(f(0)).transpose() +
-                             hit.u * mesh.UV1.row(f(1)).transpose() + hit.v * mesh.UV1.row(f(2)).transpose();
+  const Eigen::Vector2d uv = geometry.triangles.uv(hit.primitive, hit.u, hit.v);
   Eigen::Vector3d irradiance;
   for (int c = 0; c < 3; ++c) irradiance[c] = bilinear(lightmap, rgb[c], uv.x(), uv.y());
   Eigen::Vector3d radiance = material.albedo.cwiseProduct(irradiance) / M_PI;
