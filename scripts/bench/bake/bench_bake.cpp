@@ -235,10 +235,13 @@ void bake_args(benchmark::internal::Benchmark* b) {
   }
 }
 
+// Both modes at 2 threads (the baker's reference) and streams at 1 thread
+// too: the bare loop's own 1 → 2 thread speed-up is what this machine allows.
 void bare_args(benchmark::internal::Benchmark* b) {
   for (int soft : {0, 1}) {
     for (int resolution : {512, 1024}) {
       for (int mode : {0, 1}) b->Args({soft, resolution, 2, mode});
+      b->Args({soft, resolution, 1, 1});
     }
   }
 }

@@ -7,10 +7,12 @@ Usage: scripts/bench/bake/blender_compare.py BUILD_DIR [--scenes hard_shadow sof
 For each shipped scene (scenes/NAME.gltf) and resolution: `unwrap` gives the
 lightmap UVs (TEXCOORD_1); `bake` and Blender (blender_bake.py, headless)
 bake direct diffuse light into them at the same resolution and sample count
-with the same number of threads; `evaluate` measures both lightmaps against
-the same reference irradiance. Our time is the whole `bake` process (reading
-the scene and building the BVH included); Blender's is its bake call alone,
-so the speed-up is a lower bound. Writes the table between the
+with the same number of threads, and both fill 2 texels of gutter (Blender's
+bake margin; our `compose --dilate 2`, as the pipeline does), so that
+bilinear lookups at chart borders do not read black; `evaluate` measures
+both lightmaps against the same reference irradiance. Our time is the whole
+`bake` and `compose` processes (reading the scene and building the BVH
+included); Blender's is its bake call alone, so the speed-up is a lower bound. Writes the table between the
 <!-- blender:begin --> and <!-- blender:end --> markers of --out.
 """
 import argparse
@@ -23,6 +25,7 @@ import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 BEGIN, END = "<!-- blender:begin -->", "<!-- blender:end -->"
+MARGIN = 2  # texels of gutter fill on both sides: Blender's bake margin, our compose --dilate
 
 
 def blender_env():
@@ -54,13 +57,17 @@ def compare(build, name, resolution, samples, threads, work):
     scene = ROOT / "scenes" / f"{name}.gltf"
     mesh = work / f"{name}_{resolution}.gltf"
     run([build / "bin" / "unwrap", scene, "-o", mesh, "--resolution", resolution, "--quiet"])
-    ours = work / f"{name}_{resolution}_ours.exr"
-    our_seconds, _ = timed([build / "bin" / "bake", mesh, "-o", ours, "--resolution", resolution,
-                            "--samples", samples, "--threads", threads, "--quiet"])
+    baked, ours = work / f"{name}_{resolution}_bake.exr", work / f"{name}_{resolution}_ours.exr"
+    bake_seconds, _ = timed([build / "bin" / "bake", mesh, "-o", baked, "--resolution", resolution,
+                             "--samples", samples, "--threads", threads, "--quiet"])
+    # The pipeline's gutter fill, as wide as Blender's bake margin (MARGIN texels).
+    fill_seconds, _ = timed([build / "bin" / "compose", "--direct", baked, "--dilate", MARGIN,
+                             "--pixel-type", "float", "-o", ours, "--threads", threads, "--quiet"])
+    our_seconds = bake_seconds + fill_seconds
     theirs = work / f"{name}_{resolution}_blender.exr"
     blender_seconds, out = timed(["blender", "-b", "--factory-startup", "--python",
                                   ROOT / "scripts" / "bench" / "bake" / "blender_bake.py", "--",
-                                  mesh, theirs, resolution, samples, threads, 2], env=blender_env())
+                                  mesh, theirs, resolution, samples, threads, MARGIN], env=blender_env())
     line = next(l for l in out.stdout.splitlines() if l.startswith("BAKE "))
     bake_call = json.loads(line[5:])["seconds"]
     return {"scene": name, "resolution": resolution, "samples": samples, "ours_s": our_seconds,
@@ -70,7 +77,7 @@ def compare(build, name, resolution, samples, threads, work):
 
 
 def table(rows, threads):
-    lines = ["| scene | res | samples | ours (s, whole run) | Blender bake call (s) | Blender process (s) | "
+    lines = ["| scene | res | samples | ours (s, bake + fill processes) | Blender bake call (s) | Blender process (s) | "
              "speed-up (bake call / ours) | RMSE lx ours | RMSE lx Blender | transitions RMSE ours | Blender |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:

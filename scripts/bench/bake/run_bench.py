@@ -57,11 +57,14 @@ def tables(data):
                     cells += "| | | |"
                 lines.append(cells)
             t2 = rows.get(("BM_Bake", s, res, "2"))
+            b1, b2 = rows.get(("BM_Bare", s, res, "1", "1")), rows.get(("BM_Bare", s, res, "2", "1"))
+            bare = f"{b1['real_time'] / b2['real_time']:.2f}× | {b1['cpu_time'] / b2['cpu_time']:.2f}" if b1 and b2 else " | "
             if t1 and t2:
                 speedups.append(f"| {scene[s]} | {res}² | {t1['real_time'] / t2['real_time']:.2f}× | "
-                                f"{t1['cpu_time'] / t2['cpu_time']:.2f} |")
-    lines += ["", "| scene | res | 1 → 2 threads wall speed-up | CPU(1) / CPU(2) (1 = no threading overhead) |",
-              "|---|---|---|---|"] + speedups
+                                f"{t1['cpu_time'] / t2['cpu_time']:.2f} | {bare} |")
+    lines += ["", "| scene | res | 1 → 2 threads wall speed-up | CPU(1) / CPU(2) (1 = no threading overhead) | "
+                  "bare stream loop 1 → 2 threads wall | bare CPU(1) / CPU(2) |",
+              "|---|---|---|---|---|---|"] + speedups
     lines += ["", "| early exit | time (ms) | rays | penumbra points | RMS error / peak vs 1024 spp |", "|---|---|---|---|---|"]
     for arg, label in (("1", "on (8 first samples)"), ("0", "off")):
         b = rows.get(("BM_EarlyExit", arg))
