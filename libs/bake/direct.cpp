@@ -48,8 +48,7 @@ OcclusionRay area_shadow_ray(const SurfacePoint& point, const Vector3d& w, const
   // Stop eps / max(cosθ′, 0.01) short of the target, in units of |to_target|.
   const double along = -light_normal.dot(to_target), length2 = to_target.squaredNorm();
   const double scaled_cos = along * along >= 1e-4 * length2 ? along : 0.01 * std::sqrt(length2);
-  OcclusionRay ray = lm::trace::occlusion_ray(origin, to_target, std::max(0.0, 1.0 - eps / scaled_cos));
-  return ray;
+  return lm::trace::occlusion_ray(origin, to_target, std::max(0.0, 1.0 - eps / scaled_cos));
 }
 
 void add_punctual(const LightSet& lights, const TraceScene& scene, const std::vector<SurfacePoint>& points,

@@ -47,7 +47,8 @@ struct alignas(16) OcclusionRay {
 
 inline bool is_blocked(const OcclusionRay& ray) { return ray.tfar < 0.0f; }
 
-/// An occlusion ray from `origin` along unit `direction` over [0, tfar].
+/// An occlusion ray from `origin` along `direction` over [0, tfar]; tfar counts in lengths of
+/// `direction`, which need not be a unit vector (Embree scales t with it).
 OcclusionRay occlusion_ray(const Vector3d& origin, const Vector3d& direction, double tfar);
 
 /// A closest-hit ray laid out exactly as Embree's RTCRayHit, so that streams
