@@ -1,7 +1,8 @@
 # End-to-end runs of the built tools (one folder per tool under cli/).
-foreach(tool unwrap bake wavelet relax remap compose evaluate preview pipeline stress)
+foreach(tool unwrap bake wavelet relax remap compose evaluate preview pipeline)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/${tool}/CMakeLists.txt)
     add_subdirectory(cli/${tool})
   endif()
 endforeach()
 add_subdirectory(fuzz)
+add_subdirectory(stress)

@@ -44,6 +44,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   read_bytes(data, size, ".obj", [](const std::string& path) { lm::scene::read_scene(path); });
 #elif defined(LM_FUZZ_PLY)
   read_bytes(data, size, ".ply", [](const std::string& path) { lm::scene::read_scene(path); });
+#elif defined(LM_FUZZ_OFF)
+  read_bytes(data, size, ".off", [](const std::string& path) { lm::scene::read_scene(path); });
 #endif
   return 0;
 }

@@ -1,0 +1,230 @@
+// Gradient maps built to break `relax` (steps, checkerboards, noise, all zero,
+// all one) and warps near degeneracy for `remap`, on the atlas of a shipped
+// scene. relax either writes a warp that validates — checked again here,
+// independently, and used by remap — or fails in one line; remap either
+// writes a layout that validates or fails in one line.
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <iterator>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "core/random.h"
+#include "exr/exr_io.h"
+#include "stress_support.h"
+
+namespace {
+
+using namespace lm::stress;
+using lm::test::run;
+
+// One atlas for every case: hard_shadow (plane and box, several charts),
+// unwrapped and baked once; the bake gives the chart mask.
+class StressAtlas : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // One folder per process: ctest runs the cases of this suite side by side.
+    dir_ = fs::temp_directory_path() / "lm-tests" / ("StressAtlas-" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    resolution_ = sized(64, 256);
+    ASSERT_TRUE(stage("unwrap", quoted(shipped_scene("hard_shadow.gltf")) + " --resolution " + std::to_string(resolution_),
+                      atlas(), expect_valid_layout));
+    ASSERT_TRUE(stage("bake", quoted(atlas()) + " --samples 1", dir_ / "coverage.exr", expect_valid_lightmap));
+    mask_ = read_finite_exr(dir_ / "coverage.exr").channel("A").texels;
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static fs::path atlas() { return dir_ / "atlas.gltf"; }
+
+  // remap as the pipeline runs it (--no-refine: refinement of relaxed warps
+  // is the open problem of issue #6, tests/stress/findings/README.md).
+  static void expect_remap_contract(const fs::path& warp, const fs::path& dir) {
+    stage("remap", quoted(atlas()) + " " + quoted(warp) + " --no-refine", dir / "adaptive.gltf", expect_valid_layout);
+  }
+
+  static inline fs::path dir_;
+  static inline int resolution_ = 0;
+  static inline std::vector<float> mask_;
+};
+
+struct GradientPattern {
+  const char* name;
+  /// Energy of texel (x, y) of an n² map toward each of N, E, S, W, in [0, 1].
+  std::function<std::array<float, 4>(int x, int y, int n)> energy;
+};
+
+std::array<float, 4> all(float e) { return {e, e, e, e}; }
+
+const std::vector<GradientPattern>& gradient_patterns() {
+  static const std::vector<GradientPattern> patterns = {
+      {"AllZero", [](int, int, int) { return all(0); }},
+      {"AllOne", [](int, int, int) { return all(1); }},
+      {"Step", [](int x, int, int n) { return all(x < n / 2 ? 0.0f : 1.0f); }},
+      {"DiagonalStep", [](int x, int y, int) { return all(x > y ? 1.0f : 0.0f); }},
+      {"Checkerboard", [](int x, int y, int) { return all(float((x + y) % 2)); }},
+      {"Checkerboard8", [](int x, int y, int) { return all(float((x / 8 + y / 8) % 2)); }},
+      {"VerticalOnly", [](int, int, int) { return std::array<float, 4>{1, 0, 1, 0}; }},
+      {"Firefly", [](int x, int y, int n) { return all(x == n / 2 && y == n / 2 ? 1.0f : 0.0f); }},
+      {"Noise", [](int x, int y, int n) {
+         lm::Rng rng(7, std::uint64_t(y) * std::uint64_t(n) + std::uint64_t(x));
+         return std::array<float, 4>{float(rng.uniform()), float(rng.uniform()), float(rng.uniform()),
+                                     float(rng.uniform())};
+       }},
+      {"SparseNoise", [](int x, int y, int n) {
+         lm::Rng rng(11, std::uint64_t(y) * std::uint64_t(n) + std::uint64_t(x));
+         return all(rng.uniform() < 0.01 ? 1.0f : 0.0f);
+       }},
+  };
+  return patterns;
+}
+
+// The gradient EXR of a pattern on the atlas's charts (0 in the gutters, by convention).
+void write_gradient(const fs::path& path, const GradientPattern& pattern, int n, const std::vector<float>& mask) {
+  lm::Image gradient(n, n, {"R", "G", "B", "A", "mask"});
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const float m = mask[gradient.offset(x, y)];
+      const auto e = pattern.energy(x, y, n);
+      for (int c = 0; c < 4; ++c) gradient.at(c, x, y) = m * e[std::size_t(c)];
+      gradient.at(4, x, y) = m;
+    }
+  lm::exr::write_exr(path.string(), gradient);
+}
+
+struct RelaxOptions {
+  const char* name;
+  const char* args;
+};
+const RelaxOptions kRelaxOptions[] = {{"Default", ""}, {"DirectionalStiff", "--directional --gain 1000 --dynamic"}};
+
+class BreakRelax : public StressAtlas, public ::testing::WithParamInterface<std::tuple<int, int>> {};
+
+TEST_P(BreakRelax, WarpValidatesOrFailsInOneLineAndRemapHoldsToo) {
+  const GradientPattern& pattern = gradient_patterns()[std::size_t(std::get<0>(GetParam()))];
+  const fs::path dir = lm::test::scratch_dir();
+  const fs::path gradient = dir / "gradient.exr", warp = dir / "warp.exr";
+  write_gradient(gradient, pattern, resolution_, mask_);
+  if (!stage("relax", quoted(gradient) + " " + kRelaxOptions[std::get<1>(GetParam())].args, warp, expect_valid_warp))
+    return;
+  expect_remap_contract(warp, dir);
+}
+
+std::vector<int> indices(std::size_t count) {
+  std::vector<int> all_indices(count);
+  for (std::size_t i = 0; i < count; ++i) all_indices[i] = int(i);
+  return all_indices;
+}
+
+INSTANTIATE_TEST_SUITE_P(Stress, BreakRelax,
+                         ::testing::Combine(::testing::ValuesIn(indices(gradient_patterns().size())),
+                                            ::testing::ValuesIn(indices(std::size(kRelaxOptions)))),
+                         [](const auto& test) {
+                           return std::string(gradient_patterns()[std::size_t(std::get<0>(test.param))].name) +
+                                  kRelaxOptions[std::get<1>(test.param)].name;
+                         });
+
+// Noise of many seeds, in the long form only.
+TEST_F(StressAtlas, NoiseOfManySeedsInTheLongForm) {
+  if (!is_long_form()) GTEST_SKIP() << "long form only (scripts/stress)";
+  const fs::path dir = lm::test::scratch_dir();
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const GradientPattern noise{"Noise", [seed](int x, int y, int n) {
+                                  lm::Rng rng(seed, std::uint64_t(y) * std::uint64_t(n) + std::uint64_t(x));
+                                  return all(float(rng.uniform() * rng.uniform()));
+                                }};
+    const fs::path gradient = dir / "gradient.exr", warp = dir / "warp.exr";
+    write_gradient(gradient, noise, resolution_, mask_);
+    if (stage("relax", quoted(gradient), warp, expect_valid_warp)) expect_remap_contract(warp, dir);
+    fs::remove(warp);
+  }
+}
+
+// Warps for remap written directly: (n+1)² nodes, node (i, j) at (i/n, j/n) unwarped.
+struct Warp {
+  int n;
+  std::vector<float> u, v;
+  explicit Warp(int size) : n(size), u(std::size_t((n + 1) * (n + 1))), v(u.size()) {
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        u[index(i, j)] = float(double(i) / n);
+        v[index(i, j)] = float(double(j) / n);
+      }
+  }
+  std::size_t index(int i, int j) const { return std::size_t(j) * std::size_t(n + 1) + std::size_t(i); }
+  void write(const fs::path& path) const {
+    lm::Image image(n + 1, n + 1, {"u", "v"});
+    image.channels[0].texels = u;
+    image.channels[1].texels = v;
+    lm::exr::write_exr(path.string(), image);
+  }
+};
+
+struct DegenerateWarp {
+  const char* name;
+  bool must_fail;  ///< an invalid warp: remap must refuse it
+  std::function<void(Warp&)> shape;
+};
+
+const std::vector<DegenerateWarp>& degenerate_warps() {
+  static const std::vector<DegenerateWarp> warps = {
+      {"Identity", false, [](Warp&) {}},
+      {"ColumnSqueezedToAMillionthOfATexel", false,
+       [](Warp& w) {
+         const int k = w.n / 2;
+         for (int j = 0; j <= w.n; ++j) w.u[w.index(k, j)] = float((k + 1 - 1e-6) / w.n);
+       }},
+      {"ColumnOnItsNeighbour", true,
+       [](Warp& w) {
+         const int k = w.n / 2;
+         for (int j = 0; j <= w.n; ++j) w.u[w.index(k, j)] = w.u[w.index(k + 1, j)];
+       }},
+      {"NodeOneUlpPastItsNeighbour", true,
+       [](Warp& w) {
+         const int k = w.n / 2;
+         w.u[w.index(k, k)] = std::nextafter(w.u[w.index(k + 1, k)], 2.0f);
+       }},
+      {"EverythingCrushedIntoOneCorner", false,
+       [](Warp& w) {
+         for (std::size_t i = 0; i < w.u.size(); ++i) {
+           w.u[i] *= 1e-4f;
+           w.v[i] *= 1e-4f;
+         }
+       }},
+      {"ShearedAlmostFlat", false,
+       [](Warp& w) {
+         for (std::size_t i = 0; i < w.u.size(); ++i) w.u[i] = 0.001f * w.u[i] + 0.999f * w.v[i];
+       }},
+      {"NodeJustOutsideTheAtlas", true, [](Warp& w) { w.u[w.index(w.n, w.n / 2)] = std::nextafter(1.0f, 2.0f); }},
+      {"WrongSize", true, [](Warp& w) { w = Warp(w.n + 1); }},
+  };
+  return warps;
+}
+
+class NearDegenerateWarp : public StressAtlas, public ::testing::WithParamInterface<int> {};
+
+TEST_P(NearDegenerateWarp, RemapWritesAValidLayoutOrFailsInOneLine) {
+  const DegenerateWarp& shape = degenerate_warps()[std::size_t(GetParam())];
+  const fs::path dir = lm::test::scratch_dir();
+  Warp warp(resolution_);
+  shape.shape(warp);
+  warp.write(dir / "warp.exr");
+  for (const char* mode : {"--no-refine", ""}) {
+    SCOPED_TRACE(std::string("remap ") + mode);
+    const fs::path out = dir / "adaptive.gltf";
+    const auto r = run("remap", quoted(atlas()) + " " + quoted(dir / "warp.exr") + " " + mode + " --quiet -o " + quoted(out));
+    if (succeeded_or_failed_cleanly(r, out)) expect_valid_layout(out);
+    if (shape.must_fail) {
+      EXPECT_EQ(r.exit_code, 1) << "an invalid warp was accepted";
+    }
+    fs::remove(out);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Stress, NearDegenerateWarp, ::testing::ValuesIn(indices(degenerate_warps().size())),
+                         [](const auto& test) { return std::string(degenerate_warps()[std::size_t(test.param)].name); });
+
+}  // namespace
