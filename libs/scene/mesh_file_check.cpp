@@ -1,6 +1,8 @@
 #include "scene/mesh_file_check.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -48,6 +50,22 @@ void check_obj_index(const std::string& path, long line, const std::string& text
   const long index = value > 0 ? value : defined + value + 1;
   if (index < 1 || index > defined)
     fail_line(path, line, std::string(what) + " index " + std::to_string(value) + " out of range (" + std::to_string(defined) + " defined)");
+}
+
+// Binary OFF as OpenMesh reads it: after the header line, int32 vertex, face
+// and edge counts in the machine's byte order (little-endian here). OpenMesh
+// reserves room for the counts before reading anything, so counts the file
+// cannot hold are refused: a vertex takes at least 12 bytes (three floats),
+// a face at least 16 (its corner count and three indices).
+void check_binary_off_counts(const std::string& path, const std::string& bytes, std::size_t counts_at) {
+  std::int32_t counts[3];
+  if (bytes.size() < counts_at + sizeof counts) throw Error(path, "binary OFF ends before its counts");
+  std::memcpy(counts, bytes.data() + counts_at, sizeof counts);
+  if (counts[0] < 0 || counts[1] < 0) throw Error(path, "binary OFF has negative counts");
+  const std::size_t room = bytes.size() - counts_at - sizeof counts;
+  if (std::size_t(counts[0]) * 12 + std::size_t(counts[1]) * 16 > room)
+    throw Error(path, "binary OFF counts (" + std::to_string(counts[0]) + " vertices, " + std::to_string(counts[1]) +
+                          " faces) need more bytes than the file has");
 }
 
 }  // namespace
@@ -110,7 +128,11 @@ void check_off_file(const std::string& path, const std::string& bytes) {
     return false;
   };
   if (!next(text)) throw Error(path, "empty OFF file");
-  if (text.find("BINARY") != std::string::npos) return;
+  if (text.find("BINARY") != std::string::npos) {
+    const std::streamoff counts_at = in.tellg();
+    check_binary_off_counts(path, bytes, counts_at < 0 ? bytes.size() : std::size_t(counts_at));
+    return;
+  }
   std::istringstream header(text);
   std::string keyword;
   header >> keyword;

@@ -16,7 +16,8 @@ namespace lm::scene {
 void check_obj_file(const std::string& path, const std::string& bytes);
 
 /// The same for an ASCII OFF file (its header counts, vertex and face
-/// lines); binary OFF is left to OpenMesh.
+/// lines). Of a binary OFF file only the counts are checked: they must fit
+/// in the file (OpenMesh allocates for them first); the rest is OpenMesh's.
 void check_off_file(const std::string& path, const std::string& bytes);
 
 /// The header of a PLY file (ASCII or binary): "ply", a known format line,

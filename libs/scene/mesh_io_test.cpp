@@ -160,6 +160,10 @@ TEST_F(MeshIo, BadMeshFilesThrowNamingTheFile) {
   expect_error("index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "vertex index 3 out of range");
   expect_error("cut.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", "ends after 2 of 3 vertices");
   expect_error("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "NaN positions");
+  // OpenMesh allocates for binary OFF counts before reading (found by scripts/fuzz).
+  expect_error("counts.off", std::string("OFF BINARY\n\x04\0\0\0\x55\x55\x55\x55\0\0\0\0", 23) + std::string(64, '\0'),
+               "binary OFF counts (4 vertices, 1431655765 faces) need more bytes than the file has");
+  expect_error("nocounts.off", "OFF BINARY\n\x04\0", "binary OFF ends before its counts");
   // OpenMesh's PLY reader loops on these headers (found by scripts/fuzz).
   const std::string body = "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   expect_error("element.ply", "ply\nformat ascii 1.0\nelement vertexy list uchar int vertex_indices\n" + body,

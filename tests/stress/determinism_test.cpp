@@ -59,11 +59,13 @@ TEST(Determinism, RemapAndPreviewGiveTheSameBytesAtOneAndTwoThreads) {
   ASSERT_TRUE(stage("relax", quoted(f.gradient), f.warp, expect_valid_warp));
   expect_same_bytes_at_one_and_two_threads("remap", quoted(f.atlas) + " " + quoted(f.warp) + " --no-refine", dir,
                                            "damped", ".gltf");
-  // Refinement on a one-chart atlas (no padding between charts to lose).
+  // Refinement (752 triangles added to 128) on a one-chart atlas: no padding
+  // between charts to lose.
   const fs::path plane = dir / "plane.gltf", curved = dir / "curved-warp.exr";
   ASSERT_TRUE(stage("unwrap", quoted(shipped_scene("plane_point.gltf")) + " --resolution 64", plane, expect_valid_layout));
   write_curved_warp(curved, 64);
-  expect_same_bytes_at_one_and_two_threads("remap", quoted(plane) + " " + quoted(curved), dir, "refined", ".gltf");
+  expect_same_bytes_at_one_and_two_threads("remap", quoted(plane) + " " + quoted(curved) + " --tolerance 0.01", dir,
+                                           "refined", ".gltf");
   expect_same_bytes_at_one_and_two_threads(
       "preview", quoted(f.atlas) + " " + quoted(f.pass0) + " --size 160 --texel-grid", dir, "view", ".png");
   expect_same_bytes_at_one_and_two_threads(

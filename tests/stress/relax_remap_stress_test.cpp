@@ -107,7 +107,11 @@ TEST_P(BreakRelax, WarpValidatesOrFailsInOneLineAndRemapHoldsToo) {
   const fs::path dir = lm::test::scratch_dir();
   const fs::path gradient = dir / "gradient.exr", warp = dir / "warp.exr";
   write_gradient(gradient, pattern, resolution_, mask_);
-  if (!stage("relax", quoted(gradient) + " " + kRelaxOptions[std::get<1>(GetParam())].args, warp, expect_valid_warp))
+  // The short form caps the step budget (the contract holds at any budget; a
+  // 8-texel checkerboard needs 12 s of CPU at 64² within the default 100 000).
+  const std::string budget = is_long_form() ? "" : " --steps 3000";
+  if (!stage("relax", quoted(gradient) + " " + kRelaxOptions[std::get<1>(GetParam())].args + budget, warp,
+             expect_valid_warp))
     return;
   expect_remap_contract(warp, dir);
 }
