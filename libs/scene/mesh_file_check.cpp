@@ -52,20 +52,58 @@ void check_obj_index(const std::string& path, long line, const std::string& text
     fail_line(path, line, std::string(what) + " index " + std::to_string(value) + " out of range (" + std::to_string(defined) + " defined)");
 }
 
+// Floats per vertex of a binary OFF whose header keyword is `keyword`
+// ("OFF", "NOFF", "STNOFF", "4OFF", ...): x y z [w] [nx ny nz] [s t].
+// Colours ("C") and n-dimensional vertices ("n") are refused.
+int binary_off_vertex_floats(const std::string& path, std::string keyword) {
+  keyword = keyword.substr(0, keyword.rfind("OFF"));
+  int floats = 3;
+  if (const auto st = keyword.find("ST"); st != std::string::npos) {
+    floats += 2;
+    keyword.erase(st, 2);
+  }
+  for (const char c : keyword) {
+    if (c == 'N') floats += 3;
+    else if (c == '4') floats += 1;
+    else throw Error(path, "unsupported binary OFF variant \"" + keyword + "OFF\"");
+  }
+  return floats;
+}
+
 // Binary OFF as OpenMesh reads it: after the header line, int32 vertex, face
-// and edge counts in the machine's byte order (little-endian here). OpenMesh
-// reserves room for the counts before reading anything, so counts the file
-// cannot hold are refused: a vertex takes at least 12 bytes (three floats),
-// a face at least 16 (its corner count and three indices).
-void check_binary_off_counts(const std::string& path, const std::string& bytes, std::size_t counts_at) {
-  std::int32_t counts[3];
-  if (bytes.size() < counts_at + sizeof counts) throw Error(path, "binary OFF ends before its counts");
-  std::memcpy(counts, bytes.data() + counts_at, sizeof counts);
-  if (counts[0] < 0 || counts[1] < 0) throw Error(path, "binary OFF has negative counts");
-  const std::size_t room = bytes.size() - counts_at - sizeof counts;
-  if (std::size_t(counts[0]) * 12 + std::size_t(counts[1]) * 16 > room)
-    throw Error(path, "binary OFF counts (" + std::to_string(counts[0]) + " vertices, " + std::to_string(counts[1]) +
+// and edge counts in the machine's byte order (little-endian here), the
+// vertices, then per face an int32 corner count and that many int32
+// indices. OpenMesh allocates for the counts before reading and reads a
+// face's corners past the end of the file, so every count must fit in the
+// file and every index name a vertex.
+void check_binary_off(const std::string& path, const std::string& bytes, const std::string& keyword,
+                      std::size_t at) {
+  auto read_int = [&](const char* what) {
+    std::int32_t value;
+    if (bytes.size() < at + sizeof value) throw Error(path, std::string("binary OFF ends before ") + what);
+    std::memcpy(&value, bytes.data() + at, sizeof value);
+    at += sizeof value;
+    return value;
+  };
+  const std::int32_t nv = read_int("its counts"), nf = read_int("its counts");
+  read_int("its counts");  // edges: unused
+  if (nv < 0 || nf < 0) throw Error(path, "binary OFF has negative counts");
+  const std::size_t vertex_bytes = std::size_t(binary_off_vertex_floats(path, keyword)) * 4;
+  if (std::size_t(nv) * vertex_bytes + std::size_t(nf) * 16 > bytes.size() - at)
+    throw Error(path, "binary OFF counts (" + std::to_string(nv) + " vertices, " + std::to_string(nf) +
                           " faces) need more bytes than the file has");
+  at += std::size_t(nv) * vertex_bytes;
+  for (std::int32_t f = 0; f < nf; ++f) {
+    const std::int32_t corners = read_int("its faces");
+    if (corners < 3 || std::size_t(corners) * 4 > bytes.size() - at)
+      throw Error(path, "binary OFF face " + std::to_string(f) + " has " + std::to_string(corners) + " corners");
+    for (std::int32_t k = 0; k < corners; ++k) {
+      const std::int32_t index = read_int("its faces");
+      if (index < 0 || index >= nv)
+        throw Error(path, "binary OFF face " + std::to_string(f) + ": vertex index " + std::to_string(index) +
+                              " out of range (" + std::to_string(nv) + " vertices)");
+    }
+  }
 }
 
 }  // namespace
@@ -130,7 +168,8 @@ void check_off_file(const std::string& path, const std::string& bytes) {
   if (!next(text)) throw Error(path, "empty OFF file");
   if (text.find("BINARY") != std::string::npos) {
     const std::streamoff counts_at = in.tellg();
-    check_binary_off_counts(path, bytes, counts_at < 0 ? bytes.size() : std::size_t(counts_at));
+    check_binary_off(path, bytes, text.substr(0, text.find_first_of(" \t")),
+                     counts_at < 0 ? bytes.size() : std::size_t(counts_at));
     return;
   }
   std::istringstream header(text);

@@ -16,8 +16,9 @@ namespace lm::scene {
 void check_obj_file(const std::string& path, const std::string& bytes);
 
 /// The same for an ASCII OFF file (its header counts, vertex and face
-/// lines). Of a binary OFF file only the counts are checked: they must fit
-/// in the file (OpenMesh allocates for them first); the rest is OpenMesh's.
+/// lines), and for a binary OFF file the same in OpenMesh's binary layout
+/// (counts that fit in the file, faces of at least three corners that name
+/// existing vertices; colour and n-dimensional variants are refused).
 void check_off_file(const std::string& path, const std::string& bytes);
 
 /// The header of a PLY file (ASCII or binary): "ply", a known format line,

@@ -164,6 +164,11 @@ TEST_F(MeshIo, BadMeshFilesThrowNamingTheFile) {
   expect_error("counts.off", std::string("OFF BINARY\n\x04\0\0\0\x55\x55\x55\x55\0\0\0\0", 23) + std::string(64, '\0'),
                "binary OFF counts (4 vertices, 1431655765 faces) need more bytes than the file has");
   expect_error("nocounts.off", "OFF BINARY\n\x04\0", "binary OFF ends before its counts");
+  const std::string triangle_vertices = std::string("\x03\0\0\0\x01\0\0\0\0\0\0\0", 12) + std::string(36, '\0');
+  expect_error("corners.off", "OFF BINARY\n" + triangle_vertices + std::string("\0\0\0\x5b\0\0\0\0", 8) + std::string(8, '\0'),
+               "binary OFF face 0 has 1526726656 corners");
+  expect_error("index.off", "OFF BINARY\n" + triangle_vertices + std::string("\x03\0\0\0\0\0\0\0\x01\0\0\0\x07\0\0\0", 16),
+               "binary OFF face 0: vertex index 7 out of range (3 vertices)");
   // OpenMesh's PLY reader loops on these headers (found by scripts/fuzz).
   const std::string body = "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   expect_error("element.ply", "ply\nformat ascii 1.0\nelement vertexy list uchar int vertex_indices\n" + body,
