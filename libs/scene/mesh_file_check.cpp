@@ -175,7 +175,12 @@ void check_off_file(const std::string& path, const std::string& bytes) {
   std::istringstream header(text);
   std::string keyword;
   header >> keyword;
-  if (keyword.find("OFF") == std::string::npos) throw Error(path, "line 1: not an OFF file");
+  if (bytes.find('\0') != std::string::npos) throw Error(path, "NUL byte in an ASCII OFF file");
+  // OpenMesh reads its own counts from a header it half-understands and
+  // allocates for them (found by scripts/fuzz), so the header must be plain.
+  if (keyword.size() < 3 || keyword.compare(keyword.size() - 3, 3, "OFF") != 0 ||
+      keyword.find_first_not_of("STCN4n", 0) != keyword.size() - 3)
+    fail_line(path, line, "not an OFF file (header \"" + keyword + "\")");
   long nv = -1, nf = -1;
   if (!(header >> nv >> nf)) {
     if (!next(text)) throw Error(path, "no vertex and face counts");

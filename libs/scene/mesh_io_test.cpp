@@ -163,6 +163,8 @@ TEST_F(MeshIo, BadMeshFilesThrowNamingTheFile) {
   // OpenMesh allocates for binary OFF counts before reading (found by scripts/fuzz).
   expect_error("counts.off", std::string("OFF BINARY\n\x04\0\0\0\x55\x55\x55\x55\0\0\0\0", 23) + std::string(64, '\0'),
                "binary OFF counts (4 vertices, 1431655765 faces) need more bytes than the file has");
+  expect_error("keyword.off", "OFF0 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "not an OFF file (header");
+  expect_error("nul.off", std::string("OFF\n3 1 0\n0 0 0\n1 0\0 0\n0 1 0\n3 0 1 2\n", 36), "NUL byte");
   expect_error("nocounts.off", "OFF BINARY\n\x04\0", "binary OFF ends before its counts");
   const std::string triangle_vertices = std::string("\x03\0\0\0\x01\0\0\0\0\0\0\0", 12) + std::string(36, '\0');
   expect_error("corners.off", "OFF BINARY\n" + triangle_vertices + std::string("\0\0\0\x5b\0\0\0\0", 8) + std::string(8, '\0'),
