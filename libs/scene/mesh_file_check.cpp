@@ -1,5 +1,6 @@
 #include "scene/mesh_file_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -181,12 +182,14 @@ void check_off_file(const std::string& path, const std::string& bytes) {
   if (keyword.size() < 3 || keyword.compare(keyword.size() - 3, 3, "OFF") != 0 ||
       keyword.find_first_not_of("STCN4n", 0) != keyword.size() - 3)
     fail_line(path, line, "not an OFF file (header \"" + keyword + "\")");
+  // OpenMesh misreads counts written on the header line (found by
+  // scripts/fuzz), so they must be on a line of their own, as it writes them.
+  std::string rest;
+  if (header >> rest) fail_line(path, line, "the vertex and face counts belong on the line after \"" + keyword + "\"");
   long nv = -1, nf = -1;
-  if (!(header >> nv >> nf)) {
-    if (!next(text)) throw Error(path, "no vertex and face counts");
-    std::istringstream counts(text);
-    if (!(counts >> nv >> nf)) fail_line(path, line, "bad vertex and face counts");
-  }
+  if (!next(text)) throw Error(path, "no vertex and face counts");
+  std::istringstream counts(text);
+  if (!(counts >> nv >> nf)) fail_line(path, line, "bad vertex and face counts");
   if (nv < 0 || nf < 0) fail_line(path, line, "negative counts");
   NonFinite non_finite;
   for (long i = 0; i < nv; ++i) {
@@ -272,7 +275,10 @@ void check_ply_header(const std::string& path, const std::string& bytes) {
   bool after_element = false;
   for (long number = 3; next_line(); ++number) {
     if (line == "end_header") return;
-    if (line.find('\0') != std::string::npos) fail_line(path, number, "NUL byte in the PLY header");
+    // OpenMesh splits header words at other control bytes than we do (a NUL or
+    // a vertical tab made it loop; found by scripts/fuzz).
+    if (std::any_of(line.begin(), line.end(), [](char c) { return c != '\t' && (unsigned char)(c) < 0x20; }))
+      fail_line(path, number, "control byte in the PLY header");
     check_ply_header_line(path, number, line, bytes.size(), after_element);
   }
   throw Error(path, "PLY header has no end_header");

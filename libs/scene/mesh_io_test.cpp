@@ -165,6 +165,9 @@ TEST_F(MeshIo, BadMeshFilesThrowNamingTheFile) {
                "binary OFF counts (4 vertices, 1431655765 faces) need more bytes than the file has");
   expect_error("keyword.off", "OFF0 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "not an OFF file (header");
   expect_error("nul.off", std::string("OFF\n3 1 0\n0 0 0\n1 0\0 0\n0 1 0\n3 0 1 2\n", 36), "NUL byte");
+  expect_error("sameline.off", "STNOFF 0 0 1 0F 0F 0 1 \n", "the vertex and face counts belong on the line after");
+  expect_error("vtab.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty uchar e 1\vproperty uchar x\n" + std::string("end_header\n0\n0\n0\n"),
+               "line 4: control byte in the PLY header");
   expect_error("nocounts.off", "OFF BINARY\n\x04\0", "binary OFF ends before its counts");
   const std::string triangle_vertices = std::string("\x03\0\0\0\x01\0\0\0\0\0\0\0", 12) + std::string(36, '\0');
   expect_error("corners.off", "OFF BINARY\n" + triangle_vertices + std::string("\0\0\0\x5b\0\0\0\0", 8) + std::string(8, '\0'),
@@ -181,7 +184,7 @@ TEST_F(MeshIo, BadMeshFilesThrowNamingTheFile) {
                "malformed PLY property");
   expect_error("open.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", "no end_header");
   expect_error("nul.ply", std::string("ply\nformat ascii 1.0\nelement vertex \0\0\x03har int x\n", 49) + body,
-               "NUL byte in the PLY header");
+               "control byte in the PLY header");
   expect_error("orphan.ply", "ply\nformat ascii 1.0 junk vertex 3\nproperty float x\n" + body, "unknown PLY format line");
   expect_error("property.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 3\n" + body,
                "property before any element");
