@@ -53,22 +53,32 @@ void check_obj_index(const std::string& path, long line, const std::string& text
     fail_line(path, line, std::string(what) + " index " + std::to_string(value) + " out of range (" + std::to_string(defined) + " defined)");
 }
 
-// Floats per vertex of a binary OFF whose header keyword is `keyword`
-// ("OFF", "NOFF", "STNOFF", "4OFF", ...): x y z [w] [nx ny nz] [s t].
-// Colours ("C") and n-dimensional vertices ("n") are refused.
-int binary_off_vertex_floats(const std::string& path, std::string keyword) {
+// Numbers per vertex line of an OFF file whose header keyword is `keyword`
+// ("OFF", "NOFF", "STNOFF", "4OFF", ...): x y z [w] [nx ny nz] [s t], not
+// counting colours ("C": their count varies). n-dimensional vertices ("n")
+// are refused, and so are colours in binary files.
+int off_vertex_numbers(const std::string& path, std::string keyword, bool binary) {
   keyword = keyword.substr(0, keyword.rfind("OFF"));
-  int floats = 3;
+  int numbers = 3;
   if (const auto st = keyword.find("ST"); st != std::string::npos) {
-    floats += 2;
+    numbers += 2;
     keyword.erase(st, 2);
   }
   for (const char c : keyword) {
-    if (c == 'N') floats += 3;
-    else if (c == '4') floats += 1;
-    else throw Error(path, "unsupported binary OFF variant \"" + keyword + "OFF\"");
+    if (c == 'N') numbers += 3;
+    else if (c == '4') numbers += 1;
+    else if (c != 'C' || binary) throw Error(path, "unsupported OFF variant \"" + keyword + "OFF\"");
   }
-  return floats;
+  return numbers;
+}
+
+// How many numbers (strtod's reading) `text` starts with.
+int leading_numbers(const char* text) {
+  int count = 0;
+  for (char* end = nullptr;; text = end, ++count) {
+    std::strtod(text, &end);
+    if (end == text) return count;
+  }
 }
 
 // Binary OFF as OpenMesh reads it: after the header line, int32 vertex, face
@@ -89,7 +99,7 @@ void check_binary_off(const std::string& path, const std::string& bytes, const s
   const std::int32_t nv = read_int("its counts"), nf = read_int("its counts");
   read_int("its counts");  // edges: unused
   if (nv < 0 || nf < 0) throw Error(path, "binary OFF has negative counts");
-  const std::size_t vertex_bytes = std::size_t(binary_off_vertex_floats(path, keyword)) * 4;
+  const std::size_t vertex_bytes = std::size_t(off_vertex_numbers(path, keyword, true)) * 4;
   if (std::size_t(nv) * vertex_bytes + std::size_t(nf) * 16 > bytes.size() - at)
     throw Error(path, "binary OFF counts (" + std::to_string(nv) + " vertices, " + std::to_string(nf) +
                           " faces) need more bytes than the file has");
@@ -191,11 +201,16 @@ void check_off_file(const std::string& path, const std::string& bytes) {
   std::istringstream counts(text);
   if (!(counts >> nv >> nf)) fail_line(path, line, "bad vertex and face counts");
   if (nv < 0 || nf < 0) fail_line(path, line, "negative counts");
+  const int numbers = off_vertex_numbers(path, keyword, false);
   NonFinite non_finite;
   for (long i = 0; i < nv; ++i) {
     if (!next(text)) throw Error(path, "ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices");
     double xyz[3];
     if (!read_xyz(text.c_str(), xyz)) fail_line(path, line, "a vertex needs three coordinates");
+    // OpenMesh reads numbers regardless of lines: a short vertex line shifts
+    // every later read (it then took a digit string for a corner count).
+    if (leading_numbers(text.c_str()) < numbers)
+      fail_line(path, line, "a \"" + keyword + "\" vertex needs " + std::to_string(numbers) + " numbers");
     non_finite.count(xyz);
   }
   for (long f = 0; f < nf; ++f) {

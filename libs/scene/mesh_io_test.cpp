@@ -168,6 +168,8 @@ TEST_F(MeshIo, BadMeshFilesThrowNamingTheFile) {
   expect_error("sameline.off", "STNOFF 0 0 1 0F 0F 0 1 \n", "the vertex and face counts belong on the line after");
   expect_error("vtab.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty uchar e 1\vproperty uchar x\n" + std::string("end_header\n0\n0\n0\n"),
                "line 4: control byte in the PLY header");
+  expect_error("short.off", "STNOFF\n3 1 0\n0 0 0 0 0 1 0 0\n1 0 0 0 0 1\n0 1 0 0 0 1 0 1\n3 0 1 2\n",
+               "line 4: a \"STNOFF\" vertex needs 8 numbers");
   expect_error("nocounts.off", "OFF BINARY\n\x04\0", "binary OFF ends before its counts");
   const std::string triangle_vertices = std::string("\x03\0\0\0\x01\0\0\0\0\0\0\0", 12) + std::string(36, '\0');
   expect_error("corners.off", "OFF BINARY\n" + triangle_vertices + std::string("\0\0\0\x5b\0\0\0\0", 8) + std::string(8, '\0'),
