@@ -1,6 +1,9 @@
 #include "scene/mesh_file_check.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -48,6 +51,70 @@ void check_obj_index(const std::string& path, long line, const std::string& text
   const long index = value > 0 ? value : defined + value + 1;
   if (index < 1 || index > defined)
     fail_line(path, line, std::string(what) + " index " + std::to_string(value) + " out of range (" + std::to_string(defined) + " defined)");
+}
+
+// Numbers per vertex line of an OFF file whose header keyword is `keyword`
+// ("OFF", "NOFF", "STNOFF", "4OFF", ...): x y z [w] [nx ny nz] [s t], not
+// counting colours ("C": their count varies). n-dimensional vertices ("n")
+// are refused, and so are colours in binary files.
+int off_vertex_numbers(const std::string& path, std::string keyword, bool binary) {
+  keyword = keyword.substr(0, keyword.rfind("OFF"));
+  int numbers = 3;
+  if (const auto st = keyword.find("ST"); st != std::string::npos) {
+    numbers += 2;
+    keyword.erase(st, 2);
+  }
+  for (const char c : keyword) {
+    if (c == 'N') numbers += 3;
+    else if (c == '4') numbers += 1;
+    else if (c != 'C' || binary) throw Error(path, "unsupported OFF variant \"" + keyword + "OFF\"");
+  }
+  return numbers;
+}
+
+// How many numbers (strtod's reading) `text` starts with.
+int leading_numbers(const char* text) {
+  int count = 0;
+  for (char* end = nullptr;; text = end, ++count) {
+    std::strtod(text, &end);
+    if (end == text) return count;
+  }
+}
+
+// Binary OFF as OpenMesh reads it: after the header line, int32 vertex, face
+// and edge counts in the machine's byte order (little-endian here), the
+// vertices, then per face an int32 corner count and that many int32
+// indices. OpenMesh allocates for the counts before reading and reads a
+// face's corners past the end of the file, so every count must fit in the
+// file and every index name a vertex.
+void check_binary_off(const std::string& path, const std::string& bytes, const std::string& keyword,
+                      std::size_t at) {
+  auto read_int = [&](const char* what) {
+    std::int32_t value;
+    if (bytes.size() < at + sizeof value) throw Error(path, std::string("binary OFF ends before ") + what);
+    std::memcpy(&value, bytes.data() + at, sizeof value);
+    at += sizeof value;
+    return value;
+  };
+  const std::int32_t nv = read_int("its counts"), nf = read_int("its counts");
+  read_int("its counts");  // edges: unused
+  if (nv < 0 || nf < 0) throw Error(path, "binary OFF has negative counts");
+  const std::size_t vertex_bytes = std::size_t(off_vertex_numbers(path, keyword, true)) * 4;
+  if (std::size_t(nv) * vertex_bytes + std::size_t(nf) * 16 > bytes.size() - at)
+    throw Error(path, "binary OFF counts (" + std::to_string(nv) + " vertices, " + std::to_string(nf) +
+                          " faces) need more bytes than the file has");
+  at += std::size_t(nv) * vertex_bytes;
+  for (std::int32_t f = 0; f < nf; ++f) {
+    const std::int32_t corners = read_int("its faces");
+    if (corners < 3 || std::size_t(corners) * 4 > bytes.size() - at)
+      throw Error(path, "binary OFF face " + std::to_string(f) + " has " + std::to_string(corners) + " corners");
+    for (std::int32_t k = 0; k < corners; ++k) {
+      const std::int32_t index = read_int("its faces");
+      if (index < 0 || index >= nv)
+        throw Error(path, "binary OFF face " + std::to_string(f) + ": vertex index " + std::to_string(index) +
+                              " out of range (" + std::to_string(nv) + " vertices)");
+    }
+  }
 }
 
 }  // namespace
@@ -110,23 +177,40 @@ void check_off_file(const std::string& path, const std::string& bytes) {
     return false;
   };
   if (!next(text)) throw Error(path, "empty OFF file");
-  if (text.find("BINARY") != std::string::npos) return;
+  if (text.find("BINARY") != std::string::npos) {
+    const std::streamoff counts_at = in.tellg();
+    check_binary_off(path, bytes, text.substr(0, text.find_first_of(" \t")),
+                     counts_at < 0 ? bytes.size() : std::size_t(counts_at));
+    return;
+  }
   std::istringstream header(text);
   std::string keyword;
   header >> keyword;
-  if (keyword.find("OFF") == std::string::npos) throw Error(path, "line 1: not an OFF file");
+  if (bytes.find('\0') != std::string::npos) throw Error(path, "NUL byte in an ASCII OFF file");
+  // OpenMesh reads its own counts from a header it half-understands and
+  // allocates for them (found by scripts/fuzz), so the header must be plain.
+  if (keyword.size() < 3 || keyword.compare(keyword.size() - 3, 3, "OFF") != 0 ||
+      keyword.find_first_not_of("STCN4n", 0) != keyword.size() - 3)
+    fail_line(path, line, "not an OFF file (header \"" + keyword + "\")");
+  // OpenMesh misreads counts written on the header line (found by
+  // scripts/fuzz), so they must be on a line of their own, as it writes them.
+  std::string rest;
+  if (header >> rest) fail_line(path, line, "the vertex and face counts belong on the line after \"" + keyword + "\"");
   long nv = -1, nf = -1;
-  if (!(header >> nv >> nf)) {
-    if (!next(text)) throw Error(path, "no vertex and face counts");
-    std::istringstream counts(text);
-    if (!(counts >> nv >> nf)) fail_line(path, line, "bad vertex and face counts");
-  }
+  if (!next(text)) throw Error(path, "no vertex and face counts");
+  std::istringstream counts(text);
+  if (!(counts >> nv >> nf)) fail_line(path, line, "bad vertex and face counts");
   if (nv < 0 || nf < 0) fail_line(path, line, "negative counts");
+  const int numbers = off_vertex_numbers(path, keyword, false);
   NonFinite non_finite;
   for (long i = 0; i < nv; ++i) {
     if (!next(text)) throw Error(path, "ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices");
     double xyz[3];
     if (!read_xyz(text.c_str(), xyz)) fail_line(path, line, "a vertex needs three coordinates");
+    // OpenMesh reads numbers regardless of lines: a short vertex line shifts
+    // every later read (it then took a digit string for a corner count).
+    if (leading_numbers(text.c_str()) < numbers)
+      fail_line(path, line, "a \"" + keyword + "\" vertex needs " + std::to_string(numbers) + " numbers");
     non_finite.count(xyz);
   }
   for (long f = 0; f < nf; ++f) {
@@ -206,7 +290,10 @@ void check_ply_header(const std::string& path, const std::string& bytes) {
   bool after_element = false;
   for (long number = 3; next_line(); ++number) {
     if (line == "end_header") return;
-    if (line.find('\0') != std::string::npos) fail_line(path, number, "NUL byte in the PLY header");
+    // OpenMesh splits header words at other control bytes than we do (a NUL or
+    // a vertical tab made it loop; found by scripts/fuzz).
+    if (std::any_of(line.begin(), line.end(), [](char c) { return c != '\t' && (unsigned char)(c) < 0x20; }))
+      fail_line(path, number, "control byte in the PLY header");
     check_ply_header_line(path, number, line, bytes.size(), after_element);
   }
   throw Error(path, "PLY header has no end_header");
