@@ -72,13 +72,13 @@ struct Runner {
   // Multi-resolution: cycles of a coarse-grid correction of the springs
   // (levels[l+1 ...]) followed by automaton steps, the first partial (only
   // active tiles), the last full, until a full step finds the lattice settled.
-  detail::StepStats settle_cycles(std::vector<Lattice>& levels, std::size_t l, bool& converged) {
+  detail::StepStats settle_cycles(std::vector<Lattice>& levels, std::size_t l, int budget, bool& converged) {
     Lattice& L = levels[l];
     Automaton automaton(L, params(L));
     detail::StepStats last;
     converged = false;
     std::vector<double> rx, ry, dx, dy;
-    while (steps < o.max_steps) {
+    while (steps < budget) {
       if (l + 1 < levels.size()) {
         detail::spring_residual(L, rx, ry);
         detail::coarse_correction(levels, l, rx, ry, dx, dy);
@@ -86,7 +86,7 @@ struct Runner {
         for (std::size_t n = 0; n < dx.size(); ++n) dx[n] *= alpha, dy[n] *= alpha;
         automaton.displace(dx, dy);
       }
-      for (int k = 0; k < kCycleSteps && steps < o.max_steps; ++k) {
+      for (int k = 0; k < kCycleSteps && steps < budget; ++k) {
         const bool full = k == kCycleSteps - 1;
         const detail::StepStats s = automaton.step(full);
         after_step(L);
@@ -100,13 +100,13 @@ struct Runner {
     return last;
   }
 
-  detail::StepStats settle(Lattice& L, bool skip, bool& converged) {
+  detail::StepStats settle(Lattice& L, bool skip, int budget, bool& converged) {
     Automaton automaton(L, params(L));
     detail::StepStats last;
     converged = false;
     int local = 0;
     bool idle = false;
-    while (steps < o.max_steps) {
+    while (steps < budget) {
       const bool full = !skip || local % kFullEvery == 0 || idle;
       const detail::StepStats s = automaton.step(full);
       ++local;
@@ -199,8 +199,11 @@ RelaxResult relax(const Gradient& g, const RelaxOptions& o) {
   for (std::size_t l = levels.size(); l-- > 0;) {
     if (l + 1 < levels.size()) detail::prolong(levels[l + 1], levels[l]);
     const int before = runner.steps;
-    last = o.schedule == Schedule::Plain ? runner.settle(levels[l], false, converged)
-                                         : runner.settle_cycles(levels, l, converged);
+    // A coarser level may spend at most half of what is left, so that the
+    // finest level, the one that counts, always gets steps.
+    const int budget = l == 0 ? o.max_steps : runner.steps + (o.max_steps - runner.steps) / 2;
+    last = o.schedule == Schedule::Plain ? runner.settle(levels[l], false, budget, converged)
+                                         : runner.settle_cycles(levels, l, budget, converged);
     r.level_steps.push_back(runner.steps - before);
   }
   Lattice& f = levels.front();
