@@ -158,7 +158,21 @@ void count_damping(const std::vector<MatrixX2d>& old, const WarpGrid& warp, cons
 
 }  // namespace
 
-RemapResult remap_scene(const scene::Scene& scene, const WarpGrid& warp, const RemapOptions& options) {
+namespace {
+
+// The exact check of a layout on the warp's texel grid, with the padding
+// that unwrap recorded.
+check::CheckOptions layout_check_options(const scene::Scene& scene, const WarpGrid& warp) {
+  check::CheckOptions options;
+  options.width = warp.width;
+  options.height = warp.height;
+  options.padding = scene.atlas.padding;
+  return options;
+}
+
+// Refines (when asked), maps, checks and damps in rounds until the layout
+// validates or nothing more can be mended; the result may be invalid.
+RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const RemapOptions& options) {
   RemapResult result;
   result.scene = scene;
   scene::Scene& s = result.scene;
@@ -175,10 +189,7 @@ RemapResult remap_scene(const scene::Scene& scene, const WarpGrid& warp, const R
     report.triangles_in += std::size_t(mesh.F.rows());
     report.meshes_remapped += mesh.has_lightmap_uvs() ? 1 : 0;
   }
-  check::CheckOptions check_options;
-  check_options.width = warp.width;
-  check_options.height = warp.height;
-  check_options.padding = scene.atlas.padding;
+  const check::CheckOptions check_options = layout_check_options(scene, warp);
   const std::vector<std::size_t> budget = triangle_budgets(scene, warp);
 
   // Each round refines (old layout) where the current warp bends triangles
@@ -216,13 +227,31 @@ RemapResult remap_scene(const scene::Scene& scene, const WarpGrid& warp, const R
     report.triangles_out += std::size_t(mesh.F.rows());
   }
   report.triangles_added = report.triangles_out - report.triangles_in;
-  if (!report.validation.is_valid()) {
-    const check::CheckReport input = check::check_layout(lightmap_views(scene), check_options);
-    std::string message = "remapped lightmap layout fails validation: " + report.validation.describe();
+  if (report.validation.is_valid()) report.density = density_change(s, old);
+  return result;
+}
+
+}  // namespace
+
+RemapResult remap_scene(const scene::Scene& scene, const WarpGrid& warp, const RemapOptions& options) {
+  RemapResult result = remap_rounds(scene, warp, options);
+  if (!result.report.validation.is_valid() && options.refine) {
+    // Refinement can leave failures that damping cannot mend (children of
+    // sub-texel slivers); the unrefined, damped layout is the fallback.
+    RemapOptions unrefined = options;
+    unrefined.refine = false;
+    RemapResult fallback = remap_rounds(scene, warp, unrefined);
+    if (fallback.report.validation.is_valid()) {
+      fallback.report.refine_fallback = true;
+      return fallback;
+    }
+  }
+  if (!result.report.validation.is_valid()) {
+    const check::CheckReport input = check::check_layout(lightmap_views(scene), layout_check_options(scene, warp));
+    std::string message = "remapped lightmap layout fails validation: " + result.report.validation.describe();
     if (!input.is_valid()) message += " (the input layout already fails: " + input.describe() + ")";
     throw Error(scene.source_path, message);
   }
-  report.density = density_change(s, old);
   return result;
 }
 
@@ -233,7 +262,10 @@ std::string report_json(const RemapReport& r) {
   j["vertices"] = {{"in", r.vertices_in}, {"out", r.vertices_out}};
   j["triangles"] = {{"in", r.triangles_in}, {"out", r.triangles_out}, {"added", r.triangles_added}};
   j["meshes_remapped"] = r.meshes_remapped;
-  j["refine"] = {{"enabled", r.refine}, {"tolerance_texels", r.tolerance}, {"rounds", r.refine_rounds}};
+  j["refine"] = {{"enabled", r.refine},
+                {"tolerance_texels", r.tolerance},
+                {"rounds", r.refine_rounds},
+                {"fell_back_to_damping", r.refine_fallback}};
   j["damping"] = {{"rounds", r.damping_rounds}, {"vertices_damped", r.vertices_damped}, {"min_factor", r.min_damping}};
   j["warp"] = {{"width", r.width}, {"height", r.height}, {"max_displacement_texels", r.max_displacement_texels}};
   j["texel_density_change"] = {{"min", r.density.min}, {"median", r.density.median}, {"max", r.density.max}};

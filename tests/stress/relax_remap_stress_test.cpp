@@ -39,10 +39,11 @@ class StressAtlas : public ::testing::Test {
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   static fs::path atlas() { return dir_ / "atlas.gltf"; }
 
-  // remap as the pipeline runs it (--no-refine: refinement of relaxed warps
-  // is the open problem of issue #6, tests/stress/findings/README.md).
+  // remap both ways: refined (the pipeline's default) and damped only.
   static void expect_remap_contract(const fs::path& warp, const fs::path& dir) {
-    stage("remap", quoted(atlas()) + " " + quoted(warp) + " --no-refine", dir / "adaptive.gltf", expect_valid_layout);
+    stage("remap", quoted(atlas()) + " " + quoted(warp), dir / "adaptive.gltf", expect_valid_layout);
+    stage("remap", quoted(atlas()) + " " + quoted(warp) + " --no-refine", dir / "adaptive-damped.gltf",
+          expect_valid_layout);
   }
 
   static inline fs::path dir_;

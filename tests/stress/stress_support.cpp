@@ -57,7 +57,7 @@ int run_pipeline(const fs::path& scene, const PipelineFiles& f, int resolution) 
       [&] { return stage("bake", quoted(f.atlas) + samples, f.pass0, expect_valid_lightmap); },
       [&] { return stage("wavelet", quoted(f.pass0) + " --gamma 0.5", f.gradient, expect_valid_gradient); },
       [&] { return stage("relax", quoted(f.gradient), f.warp, expect_valid_warp); },
-      [&] { return stage("remap", quoted(f.atlas) + " " + quoted(f.warp) + " --no-refine", f.adaptive, expect_valid_layout); },
+      [&] { return stage("remap", quoted(f.atlas) + " " + quoted(f.warp), f.adaptive, expect_valid_layout); },
       [&] { return stage("bake", quoted(f.adaptive) + samples, f.pass1, expect_valid_lightmap); },
       [&] {
         return stage("compose", "--direct " + quoted(f.pass1) + " --seams " + quoted(f.adaptive), f.final_map,
