@@ -8,6 +8,8 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
+#include <ImfThreading.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <cstring>
@@ -153,6 +155,14 @@ std::vector<std::vector<half>> to_half(const Image& image) {
   return planes;
 }
 
+// OpenEXR (de)compresses line blocks on its own thread pool, serially by
+// default; it gets as many threads as TBB may use (the tools' --threads).
+// The blocks are written in order, so the bytes do not depend on it.
+void share_threads_with_openexr() {
+  const int threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  if (Imf::globalThreadCount() != threads) Imf::setGlobalThreadCount(threads);
+}
+
 void write_exr_file(const std::string& temporary, const Image& image, const Attributes& attributes, PixelType type) {
   Imf::Header header(image.width, image.height);
   header.compression() = Imf::ZIP_COMPRESSION;
@@ -168,6 +178,7 @@ void write_exr_file(const std::string& temporary, const Image& image, const Attr
     frame.insert(image.channels[c].name, Imf::Slice(pixel, static_cast<char*>(const_cast<void*>(texels)), size,
                                                     size * std::size_t(image.width)));
   }
+  share_threads_with_openexr();
   Imf::OutputFile file(temporary.c_str(), header);
   file.setFrameBuffer(frame);
   file.writePixels(image.height);
@@ -184,6 +195,7 @@ ExrFile read_exr(const std::string& path) {
   ExrFile result;
   try {
     MemoryStream stream(name, std::move(bytes));
+    share_threads_with_openexr();
     Imf::InputFile file(stream);
     result.attributes = lm_attributes(file.header());
     result.image = read_channels(name, file);
