@@ -10,6 +10,20 @@ namespace lm::bake {
 using lm::scene::LightType;
 using lm::scene::PunctualLight;
 
+AreaLight area_light(const lm::trace::WorldTriangles& w, int t, const Vector3d& radiance) {
+  const Eigen::Vector3i& f = w.F[std::size_t(t)];
+  AreaLight light;
+  light.p0 = w.P[std::size_t(f[0])];
+  light.p1 = w.P[std::size_t(f[1])];
+  light.p2 = w.P[std::size_t(f[2])];
+  light.normal = w.face_normal[std::size_t(t)];
+  light.area = w.area[std::size_t(t)];
+  light.radiance = radiance;
+  // A floor on the luminance keeps a saturated colour (luminance ~0) pickable.
+  light.power = M_PI * std::max(luminance(radiance), 1e-6 * radiance.maxCoeff()) * light.area;
+  return light;
+}
+
 LightSet collect_lights(const lm::scene::Scene& scene, const Geometry& geometry) {
   LightSet set;
   for (const PunctualLight& light : scene.lights) {
@@ -18,17 +32,7 @@ LightSet collect_lights(const lm::scene::Scene& scene, const Geometry& geometry)
   for (int t = 0; t < geometry.triangle_count(); ++t) {
     const Vector3d& L = geometry.emission[std::size_t(t)];
     if (!(L.maxCoeff() > 0.0) || !(geometry.area[std::size_t(t)] > 0.0)) continue;
-    const Eigen::Vector3i& f = geometry.F[std::size_t(t)];
-    AreaLight light;
-    light.triangle = t;
-    light.p0 = geometry.P[std::size_t(f[0])];
-    light.p1 = geometry.P[std::size_t(f[1])];
-    light.p2 = geometry.P[std::size_t(f[2])];
-    light.normal = geometry.face_normal[std::size_t(t)];
-    light.area = geometry.area[std::size_t(t)];
-    light.radiance = L;
-    light.power = M_PI * std::max(luminance(L), 1e-6 * L.maxCoeff()) * light.area;
-    set.area.push_back(light);
+    set.area.push_back(area_light(geometry, t, L));
   }
   return set;
 }

@@ -19,13 +19,15 @@ namespace lm::bake {
 
 /// An emissive triangle: a Lambertian area light emitting from its front face.
 struct AreaLight {
-  int triangle = -1;        ///< triangle index in Geometry
   Vector3d p0, p1, p2;      ///< world vertices, metres, counter-clockwise
   Vector3d normal;          ///< unit front normal
   double area = 0.0;        ///< m²
   Vector3d radiance;        ///< nits, RGB
   double power = 0.0;       ///< luminous power π·L·A (luminance of L), lm
 };
+
+/// The area light of world triangle `t` of `w`, emitting `radiance` (nits).
+AreaLight area_light(const lm::trace::WorldTriangles& w, int t, const Vector3d& radiance);
 
 struct LightSet {
   std::vector<lm::scene::PunctualLight> punctual;

@@ -54,17 +54,8 @@ std::vector<bake::AreaLight> area_lights(const lm::scene::Scene& scene) {
   const lm::trace::WorldTriangles w = lm::trace::world_triangles(scene, emitters);
   std::vector<bake::AreaLight> lights;
   for (int t = 0; t < w.triangle_count(); ++t) {
-    const Eigen::Vector3i& f = w.F[std::size_t(t)];
     const Vector3d& emission = scene.material_of(scene.meshes[std::size_t(w.mesh[std::size_t(t)])]).emission;
-    bake::AreaLight light;
-    light.p0 = w.P[std::size_t(f[0])];
-    light.p1 = w.P[std::size_t(f[1])];
-    light.p2 = w.P[std::size_t(f[2])];
-    light.normal = w.face_normal[std::size_t(t)];
-    light.area = w.area[std::size_t(t)];
-    light.radiance = emission;
-    light.power = M_PI * bake::luminance(emission) * light.area;
-    lights.push_back(light);
+    lights.push_back(bake::area_light(w, t, emission));
   }
   return lights;
 }
