@@ -46,28 +46,71 @@ void write_scene_with_lightmap(const Args& args, lm::scene::Scene scene) {
   lm::scene::write_scene(args.scene_out, scene);
 }
 
+// The formula over the layers given, warning about layers it leaves out.
+lm::compose::Expression layer_expression(const Args& args, const std::vector<std::string>& names) {
+  const std::string text = args.expression.empty() ? lm::compose::default_expression(names) : args.expression;
+  lm::compose::Expression expression = lm::compose::Expression::parse(text, names);
+  for (const std::string& name : names)
+    if (std::find(expression.names().begin(), expression.names().end(), name) == expression.names().end())
+      lm::cli::warn("layer \"" + name + "\" is not used by --expr \"" + text + "\"");
+  return expression;
+}
+
+// The --seams scene (empty without it), checked against the layers' size.
+lm::scene::Scene read_layout(const Args& args, const lm::Image& image) {
+  if (args.seams.empty()) return {};
+  lm::scene::Scene scene = lm::scene::read_scene(args.seams);
+  const int resolution = scene.atlas.resolution;
+  if (resolution > 0 && (resolution != image.width || resolution != image.height))
+    lm::cli::warn(args.seams + ": atlas resolution " + std::to_string(resolution) + " but the layers are " +
+                  std::to_string(image.width) + "x" + std::to_string(image.height));
+  return scene;
+}
+
+// Blends the UV seams of `scene` in `image` and records what it did.
+void blend_layout_seams(const Args& args, const lm::scene::Scene& scene, lm::Image& image,
+                        lm::exr::Attributes& attributes) {
+  const std::vector<lm::compose::SeamEdge> seams = lm::compose::find_seams(scene, args.search);
+  const lm::compose::SeamBlend blend = lm::compose::blend_seams(image, seams, args.seam);
+  image = blend.image;
+  char mismatch[64];
+  std::snprintf(mismatch, sizeof mismatch, "%.6g -> %.6g", blend.report.mismatch_before, blend.report.mismatch_after);
+  attributes["compose:seam_edges"] = std::to_string(blend.report.edges);
+  attributes["compose:seam_mismatch"] = mismatch;
+  if (seams.empty()) lm::cli::warn(args.seams + ": no UV seams found (nothing to blend)");
+}
+
+// The EXR, then the PNG preview and the scene; a failure after the EXR
+// removes what was written, so a failed run leaves no output behind.
+void write_outputs(const Args& args, lm::Image image, const lm::exr::Attributes& attributes,
+                   const lm::scene::Scene& scene) {
+  const bool is_half = args.pixel_type == "half";
+  if (is_half)
+    if (const std::size_t clamped = lm::compose::clamp_to_half_range(image))
+      lm::cli::warn(std::to_string(clamped) + " texel values above the half-float range were clamped to 65504");
+  lm::exr::write_exr(args.output, image, attributes, is_half ? lm::exr::PixelType::Half : lm::exr::PixelType::Float);
+  try {
+    if (!args.png.empty()) lm::exr::write_png(args.png, lm::compose::preview_image(image, args.exposure));
+    if (!args.scene_out.empty()) write_scene_with_lightmap(args, scene);
+  } catch (...) {
+    if (args.output != "-") std::remove(args.output.c_str());
+    if (!args.png.empty()) std::remove(args.png.c_str());
+    throw;
+  }
+}
+
 void run_compose(const Args& args) {
   using namespace lm::compose;
   const std::vector<Layer> layers = read_layers(args);
   std::vector<std::string> names, inputs;
   for (const Layer& layer : layers) names.push_back(layer.name), inputs.push_back(layer.path);
-  const std::string text = args.expression.empty() ? default_expression(names) : args.expression;
-  const Expression expression = Expression::parse(text, names);
-  for (const std::string& name : names)
-    if (std::find(expression.names().begin(), expression.names().end(), name) == expression.names().end())
-      lm::cli::warn("layer \"" + name + "\" is not used by --expr \"" + text + "\"");
+  const Expression expression = layer_expression(args, names);
 
   const Filter filter = args.filter == "box" ? Filter::Box : args.filter == "bilinear" ? Filter::Bilinear : Filter::None;
   lm::Image image = smooth(combine_layers(layers, expression), filter);
 
-  lm::scene::Scene scene;
-  if (!args.seams.empty()) {
-    scene = lm::scene::read_scene(args.seams);
-    inputs.push_back(args.seams);
-    if (scene.atlas.resolution > 0 && (scene.atlas.resolution != image.width || scene.atlas.resolution != image.height))
-      lm::cli::warn(args.seams + ": atlas resolution " + std::to_string(scene.atlas.resolution) + " but the layers are " +
-                    std::to_string(image.width) + "x" + std::to_string(image.height));
-  }
+  const lm::scene::Scene scene = read_layout(args, image);
+  if (!args.seams.empty()) inputs.push_back(args.seams);
   const int padding = scene.atlas.padding > 0 ? scene.atlas.padding : 2;
   const int dilation = args.dilate >= 0 ? args.dilate : padding;
   image = dilate(image, dilation);
@@ -76,30 +119,8 @@ void run_compose(const Args& args) {
   attributes["compose:expression"] = expression.to_string();
   attributes["compose:filter"] = filter_name(filter);
   attributes["compose:dilate"] = std::to_string(dilation);
-  if (!args.seams.empty()) {
-    const std::vector<SeamEdge> seams = find_seams(scene, args.search);
-    const SeamBlend blend = blend_seams(image, seams, args.seam);
-    image = blend.image;
-    char mismatch[64];
-    std::snprintf(mismatch, sizeof mismatch, "%.6g -> %.6g", blend.report.mismatch_before, blend.report.mismatch_after);
-    attributes["compose:seam_edges"] = std::to_string(blend.report.edges);
-    attributes["compose:seam_mismatch"] = mismatch;
-    if (seams.empty()) lm::cli::warn(args.seams + ": no UV seams found (nothing to blend)");
-  }
-
-  const bool is_half = args.pixel_type == "half";
-  if (is_half)
-    if (const std::size_t clamped = clamp_to_half_range(image))
-      lm::cli::warn(std::to_string(clamped) + " texel values above the half-float range were clamped to 65504");
-  lm::exr::write_exr(args.output, image, attributes, is_half ? lm::exr::PixelType::Half : lm::exr::PixelType::Float);
-  try {
-    if (!args.png.empty()) lm::exr::write_png(args.png, preview_image(image, args.exposure));
-    if (!args.scene_out.empty()) write_scene_with_lightmap(args, scene);
-  } catch (...) {
-    if (args.output != "-") std::remove(args.output.c_str());  // a failed run leaves no output behind
-    if (!args.png.empty()) std::remove(args.png.c_str());
-    throw;
-  }
+  if (!args.seams.empty()) blend_layout_seams(args, scene, image, attributes);
+  write_outputs(args, std::move(image), attributes, scene);
 }
 
 }  // namespace
