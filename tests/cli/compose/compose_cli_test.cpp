@@ -41,6 +41,23 @@ std::string write_layer(const fs::path& dir, const std::string& name, const Imag
   return path;
 }
 
+// The unwrapped cube with its atlas settings, written to DIR/cube.gltf, and
+// its lightmap to DIR/direct.exr.
+struct CubeFiles {
+  compose::fixture::UnwrappedCube cube;
+  std::string gltf, direct;
+};
+
+CubeFiles write_cube(const fs::path& dir, int padding) {
+  CubeFiles files{compose::fixture::unwrapped_cube(), (dir / "cube.gltf").string(), ""};
+  files.cube.scene.atlas.resolution = compose::fixture::kWidth;
+  files.cube.scene.atlas.padding = padding;
+  files.cube.scene.atlas.texels_per_unit = 12.0;
+  scene::write_scene(files.gltf, files.cube.scene);
+  files.direct = write_layer(dir, "direct", compose::fixture::cube_lightmap(files.cube));
+  return files;
+}
+
 // Channel `name` at texel (x, y): EXR files list channels alphabetically, so look them up by name.
 float texel(const Image& image, const char* name, int x, int y) {
   return image.channel(name).texels[image.offset(x, y)];
@@ -95,13 +112,9 @@ TEST(ComposeCli, ExpressionFloatOutputAndPngPreview) {
 
 TEST(ComposeCli, SeamsOfAnUnwrappedCubeVanishAndDilationDefaultsToTheScenePadding) {
   const fs::path dir = test::scratch_dir();
-  compose::fixture::UnwrappedCube cube = compose::fixture::unwrapped_cube();
-  cube.scene.atlas.resolution = compose::fixture::kWidth;
-  cube.scene.atlas.padding = 4;
-  cube.scene.atlas.texels_per_unit = 12.0;
-  const std::string gltf = (dir / "cube.gltf").string();
-  scene::write_scene(gltf, cube.scene);
-  const std::string d = write_layer(dir, "direct", compose::fixture::cube_lightmap(cube));
+  const CubeFiles files = write_cube(dir, 4);
+  const std::string& gltf = files.gltf;
+  const std::string& d = files.direct;
   const fs::path plain = dir / "plain.exr", blended = dir / "blended.exr";
   ASSERT_EQ(run("compose", "--direct " + d + " -o " + quoted(plain)).exit_code, 0);
   const test::ToolRun r = run("compose", "--direct " + d + " --seams " + gltf + " -o " + quoted(blended));
@@ -186,13 +199,9 @@ TEST(ComposeCli, SeamsOfTheShippedCubeUnwrappedByUnwrapVanish) {
 
 TEST(ComposeCli, SameBytesAtAnyThreadCount) {
   const fs::path dir = test::scratch_dir();
-  compose::fixture::UnwrappedCube cube = compose::fixture::unwrapped_cube();
-  cube.scene.atlas.resolution = compose::fixture::kWidth;
-  cube.scene.atlas.padding = 2;
-  cube.scene.atlas.texels_per_unit = 12.0;
-  const std::string gltf = (dir / "cube.gltf").string();
-  scene::write_scene(gltf, cube.scene);
-  const std::string d = write_layer(dir, "direct", compose::fixture::cube_lightmap(cube));
+  const CubeFiles files = write_cube(dir, 2);
+  const std::string& gltf = files.gltf;
+  const std::string& d = files.direct;
   const std::string common = "--direct " + d + " --seams " + gltf + " --filter bilinear --dilate 3 --pixel-type float";
   ASSERT_EQ(run("compose", common + " --threads 1 -o " + quoted(dir / "one.exr")).exit_code, 0);
   ASSERT_EQ(run("compose", common + " --threads 2 -o " + quoted(dir / "two.exr")).exit_code, 0);
@@ -201,14 +210,11 @@ TEST(ComposeCli, SameBytesAtAnyThreadCount) {
 
 TEST(ComposeCli, SceneOutReferencesTheFinalLightmapRelativeToTheScene) {
   const fs::path dir = test::scratch_dir();
-  compose::fixture::UnwrappedCube cube = compose::fixture::unwrapped_cube();
-  cube.scene.atlas.resolution = compose::fixture::kWidth;
-  cube.scene.atlas.padding = 2;
-  cube.scene.atlas.texels_per_unit = 12.0;
-  const std::string gltf = (dir / "cube.gltf").string();
-  scene::write_scene(gltf, cube.scene);
+  const CubeFiles files = write_cube(dir, 2);
+  const compose::fixture::UnwrappedCube& cube = files.cube;
+  const std::string& gltf = files.gltf;
+  const std::string& d = files.direct;
   fs::create_directories(dir / "maps");
-  const std::string d = write_layer(dir, "direct", compose::fixture::cube_lightmap(cube));
   const test::ToolRun result = run("compose", "--direct " + d + " --seams " + gltf + " -o " + quoted(dir / "maps" / "final.exr") +
                                             " --png " + quoted(dir / "maps" / "final.png") + " --scene-out " +
                                             quoted(dir / "final.gltf"));
