@@ -212,8 +212,8 @@ RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, cons
     }
     std::stable_sort(order.begin(), order.end(),
                      [&](int x, int y) { return length[std::size_t(x)] > length[std::size_t(y)]; });
-    // A split adds at most two triangles; the longest edges go first.
-    order.resize(std::min(order.size(), (options.max_triangles - m.n_faces()) / 2));
+    // The longest edges go first.
+    order.resize(std::min(order.size(), splits_within_budget(m.n_faces(), options.max_triangles)));
     std::size_t splits = 0;
     for (const int e : order) {
       const auto eh = m.edge_handle(e);

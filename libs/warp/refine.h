@@ -38,6 +38,12 @@ struct RefineOptions {
 /// thin images, which a sub-texel bend can already turn over.
 inline constexpr double kThicknessFraction = 0.25;
 
+/// Edge splits that fit in a budget of `max_triangles` for a mesh of
+/// `triangles`: a split adds at most two.
+inline std::size_t splits_within_budget(std::size_t triangles, std::size_t max_triangles) {
+  return triangles < max_triangles ? (max_triangles - triangles) / 2 : 0;
+}
+
 struct RefineResult {
   scene::Mesh mesh;        ///< the input mesh itself when nothing needed splitting
   int rounds = 0;          ///< rounds that split something

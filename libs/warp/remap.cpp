@@ -85,7 +85,7 @@ Mending mending(const check::CheckReport& r, const std::vector<MatrixX2d>& old, 
     const auto i = std::size_t(t.mesh);
     const auto& F = s.meshes[i].F;
     const MatrixX2d& uv = old[i];
-    return options.refine && std::size_t(F.rows()) < budget[i] &&
+    return options.refine && splits_within_budget(std::size_t(F.rows()), budget[i]) > 0 &&
            longest_edge_texels(warp, uv.row(F(t.triangle, 0)).transpose(), uv.row(F(t.triangle, 1)).transpose(),
                                uv.row(F(t.triangle, 2)).transpose()) >= kMinEdgeTexels;
   };
@@ -235,17 +235,6 @@ RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const 
 
 RemapResult remap_scene(const scene::Scene& scene, const WarpGrid& warp, const RemapOptions& options) {
   RemapResult result = remap_rounds(scene, warp, options);
-  if (!result.report.validation.is_valid() && options.refine) {
-    // Refinement can leave failures that damping cannot mend (children of
-    // sub-texel slivers); the unrefined, damped layout is the fallback.
-    RemapOptions unrefined = options;
-    unrefined.refine = false;
-    RemapResult fallback = remap_rounds(scene, warp, unrefined);
-    if (fallback.report.validation.is_valid()) {
-      fallback.report.refine_fallback = true;
-      return fallback;
-    }
-  }
   if (!result.report.validation.is_valid()) {
     const check::CheckReport input = check::check_layout(lightmap_views(scene), layout_check_options(scene, warp));
     std::string message = "remapped lightmap layout fails validation: " + result.report.validation.describe();
@@ -264,8 +253,7 @@ std::string report_json(const RemapReport& r) {
   j["meshes_remapped"] = r.meshes_remapped;
   j["refine"] = {{"enabled", r.refine},
                 {"tolerance_texels", r.tolerance},
-                {"rounds", r.refine_rounds},
-                {"fell_back_to_damping", r.refine_fallback}};
+                {"rounds", r.refine_rounds}};
   j["damping"] = {{"rounds", r.damping_rounds}, {"vertices_damped", r.vertices_damped}, {"min_factor", r.min_damping}};
   j["warp"] = {{"width", r.width}, {"height", r.height}, {"max_displacement_texels", r.max_displacement_texels}};
   j["texel_density_change"] = {{"min", r.density.min}, {"median", r.density.median}, {"max", r.density.max}};

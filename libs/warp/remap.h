@@ -48,7 +48,6 @@ struct RemapReport {
   double min_damping = 1;           ///< smallest fraction of the warp a vertex kept
   double tolerance = 0;
   bool refine = true;
-  bool refine_fallback = false;     ///< refinement did not validate; this is the unrefined, damped layout
   int width = 0, height = 0;        ///< lightmap texels (warp cells)
   double padding = 0;               ///< texels between charts, from the atlas settings
   double max_displacement_texels = 0;

@@ -145,6 +145,20 @@ TEST(RemapScene, RefinementStaysWithinTheTriangleBudget) {
   }
 }
 
+TEST(RemapScene, SliverPastItsTriangleBudgetIsDampedAndValidates) {
+  // A quad a hundredth of a texel wide and 30 texels long, from near the
+  // twist's centre outwards: its budget (2 + 8 per covered texel: 5
+  // triangles) leaves room for one split, and what still turns over after it
+  // must be damped rather than named again for splits that cannot come.
+  const double texel = 1.0 / 128, width = 0.01 * texel, length = 30 * texel;
+  const scene::Scene in =
+      scene_of({grid_mesh(check::grid_layout(1, 1, 0.5, 0.52, 0.5 + width, 0.52 + length), "sliver")}, 128, 2);
+  const RemapResult r = remap_scene(in, testing::twist_warp(128, 2 * M_PI, 0.28), {});
+  EXPECT_TRUE(r.report.validation.is_valid()) << r.report.validation.describe();
+  EXPECT_LE(r.report.triangles_out, 5u);
+  EXPECT_GT(r.report.vertices_damped, 0u);
+}
+
 // Two charts 5 texels apart in a 128² atlas (padding 2), and a relax-like warp:
 // cells grow up to 3× around (0.4, 0.5), inside chart a near its right side,
 // and shrink in a ring around that, squeezing the gap; a second, milder bump

@@ -47,8 +47,6 @@ void run_remap(Args& a) {
   const lm::warp::WarpGrid warp = lm::warp::read_warp(a.warp, resolution, resolution);
   a.remap.refine = !a.no_refine;
   const lm::warp::RemapResult result = lm::warp::remap_scene(scene, warp, a.remap);
-  if (result.report.refine_fallback)
-    lm::cli::warn("refinement did not give a valid layout; this one is unrefined, with the warp damped");
   if (result.report.vertices_damped > 0) {
     lm::cli::warn("warp damped at " + std::to_string(result.report.vertices_damped) +
                   " vertices to keep the layout valid" +
