@@ -59,12 +59,6 @@ const WaveletOptions kWaveletOptions[] = {{"Default", ""},
                                           {"HaarGamma", "--filter haar --gamma 0.5"},
                                           {"Cdf97SymmetricRelative", "--filter cdf97 --mode symmetric --relative"}};
 
-std::vector<int> indices(std::size_t count) {
-  std::vector<int> all(count);
-  for (std::size_t i = 0; i < count; ++i) all[i] = int(i);
-  return all;
-}
-
 class DynamicRange : public ::testing::TestWithParam<std::tuple<int, int>> {
  protected:
   const Pattern& pattern() const { return patterns()[std::size_t(std::get<0>(GetParam()))]; }
@@ -98,8 +92,8 @@ TEST_P(DynamicRange, WaveletGradientIsValidAndScaleInvariant) {
 // normal range, 2^-25 absolute among subnormals), 65504 above the half range,
 // and exactly with --pixel-type float.
 INSTANTIATE_TEST_SUITE_P(Stress, DynamicRange,
-                         ::testing::Combine(::testing::ValuesIn(indices(patterns().size())),
-                                            ::testing::ValuesIn(indices(std::size(kWaveletOptions)))),
+                         ::testing::Combine(::testing::Range(0, int(patterns().size())),
+                                            ::testing::Range(0, int(std::size(kWaveletOptions)))),
                          [](const auto& test) {
                            return std::string(patterns()[std::size_t(std::get<0>(test.param))].name) +
                                   kWaveletOptions[std::get<1>(test.param)].name;
@@ -138,7 +132,7 @@ TEST_P(DynamicRangeCompose, KeepsEveryChartTexel) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Stress, DynamicRangeCompose, ::testing::ValuesIn(indices(patterns().size())),
+INSTANTIATE_TEST_SUITE_P(Stress, DynamicRangeCompose, ::testing::Range(0, int(patterns().size())),
                          [](const auto& test) { return std::string(patterns()[std::size_t(test.param)].name); });
 
 }  // namespace

@@ -117,15 +117,9 @@ TEST_P(BreakRelax, WarpValidatesOrFailsInOneLineAndRemapHoldsToo) {
   expect_remap_contract(warp, dir);
 }
 
-std::vector<int> indices(std::size_t count) {
-  std::vector<int> all_indices(count);
-  for (std::size_t i = 0; i < count; ++i) all_indices[i] = int(i);
-  return all_indices;
-}
-
 INSTANTIATE_TEST_SUITE_P(Stress, BreakRelax,
-                         ::testing::Combine(::testing::ValuesIn(indices(gradient_patterns().size())),
-                                            ::testing::ValuesIn(indices(std::size(kRelaxOptions)))),
+                         ::testing::Combine(::testing::Range(0, int(gradient_patterns().size())),
+                                            ::testing::Range(0, int(std::size(kRelaxOptions)))),
                          [](const auto& test) {
                            return std::string(gradient_patterns()[std::size_t(std::get<0>(test.param))].name) +
                                   kRelaxOptions[std::get<1>(test.param)].name;
@@ -229,7 +223,7 @@ TEST_P(NearDegenerateWarp, RemapWritesAValidLayoutOrFailsInOneLine) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Stress, NearDegenerateWarp, ::testing::ValuesIn(indices(degenerate_warps().size())),
+INSTANTIATE_TEST_SUITE_P(Stress, NearDegenerateWarp, ::testing::Range(0, int(degenerate_warps().size())),
                          [](const auto& test) { return std::string(degenerate_warps()[std::size_t(test.param)].name); });
 
 }  // namespace
