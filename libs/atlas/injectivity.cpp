@@ -18,23 +18,6 @@ Point point(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
 
 std::uint64_t key(int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); }
 
-// Border half-edges (a, b): present in a triangle while (b, a) is not.
-std::vector<std::array<int, 2>> border_edges(const std::vector<std::array<int, 3>>& tri, bool& manifold) {
-  std::unordered_map<std::uint64_t, int> count;
-  count.reserve(tri.size() * 4);
-  for (const auto& t : tri)
-    for (int k = 0; k < 3; ++k) ++count[key(t[k], t[(k + 1) % 3])];
-  manifold = true;
-  std::vector<std::array<int, 2>> border;
-  for (const auto& t : tri)
-    for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3];
-      if (count[key(a, b)] > 1) manifold = false;
-      if (!count.count(key(b, a))) border.push_back({a, b});
-    }
-  return border;
-}
-
 // Whether triangle b lies on the outer (right, closed) side of one of a's edges.
 bool separated_by_edge_of(const std::array<Point, 3>& a, const std::array<Point, 3>& b) {
   for (int k = 0; k < 3; ++k) {
@@ -47,6 +30,21 @@ bool separated_by_edge_of(const std::array<Point, 3>& a, const std::array<Point,
 
 }  // namespace
 
+Border chart_border(const std::vector<std::array<int, 3>>& tri) {
+  std::unordered_map<std::uint64_t, int> count;
+  count.reserve(tri.size() * 4);
+  for (const auto& t : tri)
+    for (int k = 0; k < 3; ++k) ++count[key(t[k], t[(k + 1) % 3])];
+  Border border;
+  for (const auto& t : tri)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (count[key(a, b)] > 1) border.manifold = false;
+      if (!count.count(key(b, a))) border.edges.push_back({a, b});
+    }
+  return border;
+}
+
 int flipped_triangles(const std::vector<std::array<int, 3>>& tri, const std::vector<Eigen::Vector2d>& uv) {
   int flipped = 0;
   for (const auto& t : tri)
@@ -55,9 +53,9 @@ int flipped_triangles(const std::vector<std::array<int, 3>>& tri, const std::vec
 }
 
 bool is_disk(const std::vector<std::array<int, 3>>& tri, int vertex_count) {
-  bool manifold = true;
-  const auto border = border_edges(tri, manifold);
-  if (!manifold || border.empty()) return false;
+  const Border chart = chart_border(tri);
+  const auto& border = chart.edges;
+  if (!chart.manifold || border.empty()) return false;
   std::vector<int> next(vertex_count, -1);
   std::vector<char> used(vertex_count, 0);
   for (const auto& t : tri)
@@ -80,8 +78,7 @@ bool is_disk(const std::vector<std::array<int, 3>>& tri, int vertex_count) {
 }
 
 bool overlaps_itself(const std::vector<std::array<int, 3>>& tri, const std::vector<Eigen::Vector2d>& uv) {
-  bool manifold = true;
-  const auto border = border_edges(tri, manifold);
+  const auto border = chart_border(tri).edges;
   // Angle sums: an interior vertex wound twice has about 4π around it.
   std::vector<double> angle(uv.size(), 0);
   std::vector<char> on_border(uv.size(), 0);

@@ -12,6 +12,15 @@
 
 namespace lm::atlas {
 
+/// The border of a set of triangles: each half-edge (a, b) of a triangle
+/// whose opposite (b, a) is in none, in triangle order. For a chart mapped
+/// one-to-one these edges bound exactly the union of its UV triangles.
+struct Border {
+  std::vector<std::array<int, 2>> edges;
+  bool manifold = true;  ///< false when some half-edge is in two triangles
+};
+Border chart_border(const std::vector<std::array<int, 3>>& tri);
+
 /// Triangles whose UV orientation is not strictly counter-clockwise (u right, v up as numbers).
 int flipped_triangles(const std::vector<std::array<int, 3>>& tri, const std::vector<Eigen::Vector2d>& uv);
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cassert>
 
+#include "atlas/bits.h"
+
 namespace lm::atlas {
 namespace {
 
@@ -19,9 +21,9 @@ Shape make_shape(Footprint raw, int pad) {
   Shape s;
   s.padded = dilate(raw, pad);
   s.pad = pad;
-  for (const auto& row : raw.rows) {
+  for (int row = 0; row < raw.height; ++row) {
     int n = 0, longest = 0;
-    for (const auto& r : row) n += r[1] - r[0] + 1, longest = std::max(longest, r[1] - r[0] + 1);
+    for (const auto& r : raw.row(row)) n += r[1] - r[0] + 1, longest = std::max(longest, r[1] - r[0] + 1);
     s.row_texels.push_back(n);
     s.row_longest_run.push_back(longest);
   }
@@ -29,19 +31,22 @@ Shape make_shape(Footprint raw, int pad) {
   return s;
 }
 
-Occupancy::Occupancy(int resolution)
-    : n_(resolution),
-      row_words_((kLeft + resolution + 63) / 64 + 1),
-      free_total_((long long)resolution * resolution),
-      free_(resolution, resolution),
-      longest_free_(resolution, resolution) {
+Occupancy::Occupancy(int resolution) : n_(resolution), row_words_((kLeft + resolution + 63) / 64 + 1) {
   // Windows up to the widest padded run: n + 2·64 columns.
   const int levels = floor_log2(n_ + 2 * kLeft) + 1;
   const long long level_bytes = (long long)n_ * row_words_ * 8;
   cached_levels_ = int(std::clamp<long long>(kLevelBudgetBytes / level_bytes, 1, levels));
-  levels_.assign(cached_levels_, std::vector<std::uint64_t>(size_t(n_) * row_words_, 0));
+  levels_.resize(cached_levels_);
   scratch_.resize(row_words_);
   blocked_.reserve((n_ + 63) / 64);
+  clear();
+}
+
+void Occupancy::clear() {
+  for (auto& level : levels_) level.assign(size_t(n_) * row_words_, 0);
+  free_total_ = (long long)n_ * n_;
+  free_.assign(n_, n_);
+  longest_free_.assign(n_, n_);
 }
 
 std::uint64_t Occupancy::bits_at(const std::uint64_t* row, long long bit) const {
@@ -77,7 +82,7 @@ void Occupancy::or_row_into(const Shape& s, int r, int y, std::array<int, 2>& wo
   const int row = y - s.pad + r;
   if (row < 0 || row >= n_) return;
   constexpr std::uint64_t kFull = ~std::uint64_t(0);
-  for (const auto& run : s.padded.rows[r]) {
+  for (const auto& run : s.padded.row(r)) {
     const int length = run[1] - run[0] + 1, level = floor_log2(length);
     // Two windows of 2^level columns cover the run: one at its start, one ending at its end.
     const std::uint64_t* window = window_level(row, level);
@@ -114,29 +119,22 @@ void Occupancy::update_row(int row) {
     for (int w = 0; w < row_words_; ++w) level[w] = below[w] | bits_at(below, 64ll * w + (1ll << (k - 1)));
   }
   const std::uint64_t* bits = &levels_[0][size_t(row) * row_words_];
-  int longest = 0, run = 0;
-  for (int c = 0; c < n_; ++c) {
-    const int bit = kLeft + c;
-    if (bits[bit >> 6] >> (bit & 63) & 1) {
-      longest = std::max(longest, run);
-      run = 0;
-    } else {
-      ++run;
-    }
+  int occupied = 0, longest = 0;
+  for (int w = 0; w < row_words_; ++w) occupied += __builtin_popcountll(bits[w]);
+  for (int c = next_bit(bits, kLeft, kLeft + n_, false); c < kLeft + n_;) {
+    const int end = next_bit(bits, c, kLeft + n_, true);
+    longest = std::max(longest, end - c);
+    c = next_bit(bits, end, kLeft + n_, false);
   }
-  longest_free_[row] = std::max(longest, run);
+  free_total_ -= free_[row] - (n_ - occupied);
+  free_[row] = n_ - occupied;
+  longest_free_[row] = longest;
 }
 
 void Occupancy::mark(const Footprint& raw, int x, int y) {
   for (int r = 0; r < raw.height; ++r) {
     std::uint64_t* bits = &levels_[0][size_t(y + r) * row_words_];
-    for (const auto& run : raw.rows[r])
-      for (int c = x + run[0]; c <= x + run[1]; ++c) {
-        const int bit = kLeft + c;
-        const std::uint64_t mask = std::uint64_t(1) << (bit & 63);
-        if (!(bits[bit >> 6] & mask)) --free_[y + r], --free_total_;
-        bits[bit >> 6] |= mask;
-      }
+    for (const auto& run : raw.row(r)) set_bits(bits, kLeft + x + run[0], kLeft + x + run[1]);
     update_row(y + r);
   }
 }

@@ -40,6 +40,9 @@ class Occupancy {
   /// Queries use scratch space of the object: one thread at a time.
   int first_fit_in_row(const Shape& shape, int y, int& hint) const;
 
+  /// Empties the atlas again.
+  void clear();
+
   long long free_texels() const { return free_total_; }
 
   /// Marks the raw footprint with its (0, 0) at texel (x, y) as occupied.
@@ -58,7 +61,7 @@ class Occupancy {
   std::vector<std::vector<std::uint64_t>> levels_;  // [level][row * row_words_ + word]
   mutable std::vector<std::uint64_t> scratch_;      // a level above the cached ones, for one row
   mutable std::vector<std::uint64_t> blocked_;      // per x of the row being queried: the shape collides there
-  long long free_total_;
+  long long free_total_ = 0;
   std::vector<int> free_;          // free texels per row
   std::vector<int> longest_free_;  // longest run of free texels per row
 };

@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
+#include "atlas/injectivity.h"
 #include "atlas/occupancy.h"
 #include "atlas/raster.h"
 #include "core/error.h"
@@ -59,6 +60,13 @@ std::vector<double> orientations(const ChartUV& c, int quarter_turns) {
   return angles;
 }
 
+// What the packer needs of one chart, worked out once for all the densities tried.
+struct Item {
+  const ChartUV* chart = nullptr;
+  std::vector<double> angles;              // orientations to try
+  std::vector<std::array<int, 2>> border;  // its footprint is drawn from it
+};
+
 // One orientation of one chart at one density, in texel units.
 struct Candidate {
   double angle = 0;
@@ -71,14 +79,15 @@ std::uint64_t footprint_hash(const Footprint& f) {
   std::uint64_t h = 1469598103934665603ull;
   auto add = [&](std::uint64_t v) { h = (h ^ v) * 1099511628211ull; };
   add(std::uint64_t(f.width)), add(std::uint64_t(f.height));
-  for (const auto& row : f.rows) {
-    add(row.size());
-    for (const auto& r : row) add(std::uint64_t(r[0]) << 32 | std::uint32_t(r[1]));
+  for (int row = 0; row < f.height; ++row) {
+    add(f.row(row).size());
+    for (const auto& r : f.row(row)) add(std::uint64_t(r[0]) << 32 | std::uint32_t(r[1]));
   }
   return h;
 }
 
-Candidate make_candidate(const ChartUV& c, double angle, double density, int padding) {
+Candidate make_candidate(const Item& item, double angle, double density, int padding) {
+  const ChartUV& c = *item.chart;
   Candidate k;
   k.angle = angle;
   const double cs = std::cos(angle) * density, sn = std::sin(angle) * density;
@@ -92,7 +101,7 @@ Candidate make_candidate(const ChartUV& c, double angle, double density, int pad
   for (auto& q : p) q += k.shift;
   const int w = int(std::floor(hi.x() - lo.x() + 2 * kMargin)) + 1;
   const int h = int(std::floor(hi.y() - lo.y() + 2 * kMargin)) + 1;
-  k.shape = make_shape(conservative_footprint(c.tri, p, w, h), padding);
+  k.shape = make_shape(conservative_footprint(item.border, p, w, h), padding);
   k.hash = footprint_hash(k.shape.padded);
   return k;
 }
@@ -110,21 +119,22 @@ struct Attempt {
   std::vector<Placement> placement;                // per chart
 };
 
-Attempt try_pack(const std::vector<ChartUV>& charts, const std::vector<std::vector<double>>& angles,
-                 const std::vector<int>& order, double density, const PackOptions& o) {
+// Packs the items at `density` into `atlas` (cleared first), in `order`.
+Attempt try_pack(const std::vector<Item>& items, const std::vector<int>& order, double density, const PackOptions& o,
+                 Occupancy& atlas) {
   Attempt a;
-  a.candidates.resize(charts.size());
-  tbb::parallel_for(size_t(0), charts.size(), [&](size_t i) {
-    for (double angle : angles[i]) a.candidates[i].push_back(make_candidate(charts[i], angle, density, o.padding));
+  a.candidates.resize(items.size());
+  tbb::parallel_for(size_t(0), items.size(), [&](size_t i) {
+    for (double angle : items[i].angles) a.candidates[i].push_back(make_candidate(items[i], angle, density, o.padding));
   });
-  std::vector<long long> texels(charts.size());
+  std::vector<long long> texels(items.size());
   long long remaining = 0;
-  for (size_t i = 0; i < charts.size(); ++i) remaining += texels[i] = a.candidates[i][0].shape.raw.texels();
-  Occupancy atlas(o.resolution);
+  for (size_t i = 0; i < items.size(); ++i) remaining += texels[i] = a.candidates[i][0].shape.raw.texels();
+  atlas.clear();
   // Occupancy only grows, so a shape that did not fit above row y never will:
   // identical footprints (repeated objects) start where the last one ended.
   std::unordered_map<std::uint64_t, int> first_row;
-  a.placement.resize(charts.size());
+  a.placement.resize(items.size());
   const long long total = remaining;
   for (int i : order) {
     a.placed_share = 1 - double(remaining) / double(total);
@@ -180,10 +190,10 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
   PackResult result;
   if (charts.empty()) return result;
   std::vector<double> area(charts.size());
-  std::vector<std::vector<double>> angles(charts.size());
+  std::vector<Item> items(charts.size());
   tbb::parallel_for(size_t(0), charts.size(), [&](size_t i) {
     area[i] = charts[i].surface_area();
-    angles[i] = orientations(charts[i], std::clamp(o.quarter_turns, 1, 4));
+    items[i] = {&charts[i], orientations(charts[i], std::clamp(o.quarter_turns, 1, 4)), chart_border(charts[i].tri).edges};
   });
   std::vector<int> order(charts.size());
   std::iota(order.begin(), order.end(), 0);
@@ -191,7 +201,8 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
   const std::string what = std::to_string(charts.size()) + " charts with " + std::to_string(o.padding) +
                            " texels of padding";
   if (o.texels_per_unit > 0) {
-    const Attempt a = try_pack(charts, angles, order, o.texels_per_unit, o);
+    Occupancy atlas(o.resolution);
+    const Attempt a = try_pack(items, order, o.texels_per_unit, o, atlas);
     result.attempts = 1;
     if (!a.fits)
       throw Error("a " + std::to_string(o.resolution) + "x" + std::to_string(o.resolution) + " atlas cannot hold the " +
@@ -205,12 +216,14 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
   // At `full` density the charts alone would cover the whole atlas.
   const double full = o.resolution / std::sqrt(total);
   double lo = 0, hi = full, density = kFirstDensity * full;
+  // One atlas for each of the two packings that run at once, reused: making one is a good part of a packing.
+  Occupancy atlas(o.resolution), second_atlas(o.resolution);
   Attempt best;
   // A packing's height grows at least linearly with the density, so one that
   // reaches row `bottom` rules out densities past resolution / bottom times its own.
   auto narrow_by = [&](const Attempt& a, double d) { hi = std::min(hi, d * o.resolution / a.bottom * 1.01); };
   for (;;) {
-    best = try_pack(charts, angles, order, density, o);
+    best = try_pack(items, order, density, o, atlas);
     ++result.attempts;
     if (best.fits) break;
     hi = density;
@@ -229,8 +242,8 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
   while (hi / lo > kDensityTolerance) {
     const double step = std::cbrt(hi / lo), d1 = lo * step, d2 = lo * step * step;
     Attempt a1, a2;
-    tbb::parallel_invoke([&] { a1 = try_pack(charts, angles, order, d1, o); },
-                         [&] { a2 = try_pack(charts, angles, order, d2, o); });
+    tbb::parallel_invoke([&] { a1 = try_pack(items, order, d1, o, atlas); },
+                         [&] { a2 = try_pack(items, order, d2, o, second_atlas); });
     result.attempts += 2;
     if (a2.fits)
       lo = d2, narrow_by(a2, d2), best = std::move(a2);

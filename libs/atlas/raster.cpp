@@ -1,7 +1,11 @@
 #include "atlas/raster.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <cstdint>
+
+#include "atlas/bits.h"
 
 namespace lm::atlas {
 namespace {
@@ -23,63 +27,109 @@ bool strip_extent(const Eigen::Vector2d* v, double y0, double y1, double& lo, do
   return lo <= hi;
 }
 
-void merge_runs(std::vector<std::array<int, 2>>& runs) {
-  if (runs.empty()) return;
-  std::sort(runs.begin(), runs.end());
-  size_t out = 0;
-  for (size_t i = 1; i < runs.size(); ++i) {
-    if (runs[i][0] <= runs[out][1] + 1)
-      runs[out][1] = std::max(runs[out][1], runs[i][1]);
-    else
-      runs[++out] = runs[i];
+// The x at which segment ab (not horizontal) reaches height y.
+double x_at(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double y) {
+  return a.x() + (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y());
+}
+
+// Texels of a width × height grid, one bit each: footprints are drawn here
+// span by span and read back as runs, so overlapping spans merge for free.
+class TexelBits {
+ public:
+  TexelBits(int width, int height)
+      : width_(width), height_(height), words_((width + 63) / 64), bits_(size_t(words_) * height, 0) {}
+
+  // Sets columns first..last of `row`.
+  void set(int row, int first, int last) { set_bits(&bits_[size_t(row) * words_], first, last); }
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+  Footprint footprint() const {
+    Footprint fp;
+    fp.width = width_;
+    fp.height = height_;
+    fp.row_start.reserve(size_t(height_) + 1);
+    fp.row_start.push_back(0);
+    for (int r = 0; r < height_; ++r) {
+      const std::uint64_t* w = &bits_[size_t(r) * words_];
+      for (int x = next_bit(w, 0, width_, true); x < width_;) {
+        const int end = next_bit(w, x, width_, false);
+        fp.runs.push_back({x, end - 1});
+        x = next_bit(w, end, width_, true);
+      }
+      fp.row_start.push_back(int(fp.runs.size()));
+    }
+    return fp;
   }
-  runs.resize(out + 1);
+
+ private:
+  int width_, height_, words_;
+  std::vector<std::uint64_t> bits_;
+};
+
+// Every texel that segment ab touches, grown by epsilon.
+void draw_segment(TexelBits& bits, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double epsilon) {
+  const double ymin = std::min(a.y(), b.y()), ymax = std::max(a.y(), b.y());
+  const int r0 = std::max(0, int(std::floor(ymin - epsilon))), r1 = std::min(bits.height() - 1, int(std::floor(ymax + epsilon)));
+  for (int r = r0; r <= r1; ++r) {
+    // The part of the segment within the row's strip, clamped to the segment's
+    // own span so that a row within epsilon of it still counts.
+    const double ya = std::clamp(double(r), ymin, ymax), yb = std::clamp(double(r + 1), ymin, ymax);
+    const bool flat = a.y() == b.y();
+    const double xa = flat ? a.x() : x_at(a, b, ya), xb = flat ? b.x() : x_at(a, b, yb);
+    const int x0 = std::max(0, int(std::floor(std::min(xa, xb) - epsilon)));
+    const int x1 = std::min(bits.width() - 1, int(std::floor(std::max(xa, xb) + epsilon)));
+    if (x0 <= x1) bits.set(r, x0, x1);
+  }
+}
+
+// The rows whose centre line y = r + 0.5 segment ab crosses, with the x of the
+// crossing. Half-open in y (one end strictly above the line, the other not),
+// so a loop of edges crosses every line an even number of times.
+void add_centre_crossings(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int height,
+                          std::vector<std::pair<int, double>>& crossings) {
+  const double ymin = std::min(a.y(), b.y()), ymax = std::max(a.y(), b.y());
+  const int r0 = std::max(0, int(std::floor(ymin - 0.5))), r1 = std::min(height - 1, int(std::ceil(ymax)));
+  for (int r = r0; r <= r1; ++r) {
+    const double y = r + 0.5;
+    if ((a.y() > y) != (b.y() > y)) crossings.push_back({r, x_at(a, b, y)});
+  }
 }
 
 }  // namespace
 
 long long Footprint::texels() const {
   long long n = 0;
-  for (const auto& row : rows)
-    for (const auto& r : row) n += r[1] - r[0] + 1;
+  for (const Run& r : runs) n += r[1] - r[0] + 1;
   return n;
 }
 
-Footprint conservative_footprint(const std::vector<std::array<int, 3>>& tri, const std::vector<Eigen::Vector2d>& p,
+Footprint conservative_footprint(const std::vector<std::array<int, 2>>& border, const std::vector<Eigen::Vector2d>& p,
                                  int width, int height, double epsilon) {
-  Footprint fp;
-  fp.width = width;
-  fp.height = height;
-  fp.rows.resize(height);
-  for (const auto& t : tri) {
-    const Eigen::Vector2d v[3] = {p[t[0]], p[t[1]], p[t[2]]};
-    const double ymin = std::min({v[0].y(), v[1].y(), v[2].y()}) - epsilon;
-    const double ymax = std::max({v[0].y(), v[1].y(), v[2].y()}) + epsilon;
-    const int r0 = std::max(0, int(std::floor(ymin))), r1 = std::min(height - 1, int(std::floor(ymax)));
-    for (int r = r0; r <= r1; ++r) {
-      double lo, hi;
-      // Clamped to the triangle's own span, so a row within epsilon of it still counts.
-      const double ya = std::clamp(double(r), ymin + epsilon, ymax - epsilon);
-      const double yb = std::clamp(double(r + 1), ymin + epsilon, ymax - epsilon);
-      if (!strip_extent(v, ya, yb, lo, hi)) continue;
-      const int x0 = std::max(0, int(std::floor(lo - epsilon))), x1 = std::min(width - 1, int(std::floor(hi + epsilon)));
-      if (x0 <= x1) fp.rows[r].push_back({x0, x1});
-    }
+  TexelBits bits(width, height);
+  std::vector<std::pair<int, double>> crossings;  // (row, x) where a border edge crosses the row's centre line
+  for (const auto& e : border) {
+    draw_segment(bits, p[e[0]], p[e[1]], epsilon);
+    add_centre_crossings(p[e[0]], p[e[1]], height, crossings);
   }
-  for (auto& row : fp.rows) merge_runs(row);
-  return fp;
+  // Between the 2i-th and (2i+1)-th crossing of a row, its centre line is inside the region.
+  std::sort(crossings.begin(), crossings.end());
+  assert(crossings.size() % 2 == 0);
+  for (size_t i = 0; i + 1 < crossings.size(); i += 2) {
+    const int x0 = std::max(0, int(std::ceil(crossings[i].second - 0.5)));
+    const int x1 = std::min(width - 1, int(std::floor(crossings[i + 1].second - 0.5)));
+    if (x0 <= x1) bits.set(crossings[i].first, x0, x1);
+  }
+  return bits.footprint();
 }
 
 Footprint dilate(const Footprint& fp, int radius) {
-  Footprint out;
-  out.width = fp.width + 2 * radius;
-  out.height = fp.height + 2 * radius;
-  out.rows.resize(out.height);
+  TexelBits bits(fp.width + 2 * radius, fp.height + 2 * radius);
   for (int r = 0; r < fp.height; ++r)
-    for (const auto& run : fp.rows[r])
-      for (int d = 0; d <= 2 * radius; ++d) out.rows[r + d].push_back({run[0], run[1] + 2 * radius});
-  for (auto& row : out.rows) merge_runs(row);
-  return out;
+    for (const auto& run : fp.row(r))
+      for (int d = 0; d <= 2 * radius; ++d) bits.set(r + d, run[0], run[1] + 2 * radius);
+  return bits.footprint();
 }
 
 void cover_texel_centres(const std::vector<std::array<int, 3>>& tri, const std::vector<Eigen::Vector2d>& p, int width,

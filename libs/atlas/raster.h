@@ -11,17 +11,36 @@
 
 namespace lm::atlas {
 
-/// A set of texels stored as sorted, disjoint runs [first, last] per row.
+/// A set of texels stored as sorted, disjoint runs [first, last] per row,
+/// all rows in one array (a footprint is made once per chart, orientation
+/// and density tried, so it allocates twice, not once per row).
 struct Footprint {
+  using Run = std::array<int, 2>;
+  struct Runs {
+    const Run* first;
+    const Run* last;
+    const Run* begin() const { return first; }
+    const Run* end() const { return last; }
+    size_t size() const { return size_t(last - first); }
+  };
+
   int width = 0, height = 0;
-  std::vector<std::vector<std::array<int, 2>>> rows;  ///< #height rows of runs
+  std::vector<Run> runs;       ///< row 0's runs, then row 1's, …
+  std::vector<int> row_start;  ///< #height + 1: row r's runs are runs[row_start[r]] up to runs[row_start[r + 1]]
+
+  Runs row(int r) const { return {runs.data() + row_start[r], runs.data() + row_start[r + 1]}; }
   long long texels() const;
 };
 
-/// Every texel of a width × height grid that a triangle touches (closed
-/// triangles, grown by `epsilon` texels so rounding never misses one).
-/// Points are in texel units; parts outside the grid are dropped.
-Footprint conservative_footprint(const std::vector<std::array<int, 3>>& tri, const std::vector<Eigen::Vector2d>& p,
+/// Every texel of a width × height grid that the region bounded by `border`
+/// touches (closed, grown by `epsilon` texels so rounding never misses one):
+/// the texels the border edges touch, and those whose centre lies inside
+/// (even-odd along the row's centre line). `border` is a chart's border
+/// (chart_border in injectivity.h): closed loops of edges around triangles
+/// that do not overlap, so the region is their union, and the cost grows
+/// with the border's length, not the chart's area. Points are in texel
+/// units; parts outside the grid are dropped.
+Footprint conservative_footprint(const std::vector<std::array<int, 2>>& border, const std::vector<Eigen::Vector2d>& p,
                                  int width, int height, double epsilon = 1e-4);
 
 /// The footprint grown by `radius` texels in x and y (Chebyshev distance),
