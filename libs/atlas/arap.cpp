@@ -1,11 +1,12 @@
 #include "atlas/arap.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
-#include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <Eigen/SparseCholesky>
+
+#include "atlas/flat_triangles.h"
 
 namespace lm::atlas {
 namespace {
@@ -14,45 +15,33 @@ namespace {
 // and the system must stay positive definite.
 constexpr double kMinCotangent = 1e-4;
 
-struct Triangle {
-  std::array<Eigen::Vector2d, 3> x;  // isometric 2D copy of the surface triangle
-  std::array<double, 3> cot;         // cot of the angle opposite edge (k, k+1)
-};
-
-std::vector<Triangle> isometric_triangles(const ChartUV& c) {
-  std::vector<Triangle> out(c.tri.size());
-  for (size_t f = 0; f < c.tri.size(); ++f) {
-    const Eigen::Vector3d &p0 = c.xyz[c.tri[f][0]], &p1 = c.xyz[c.tri[f][1]], &p2 = c.xyz[c.tri[f][2]];
-    const Eigen::Vector3d e1 = p1 - p0, e2 = p2 - p0;
-    const double l1 = e1.norm();
-    const Eigen::Vector3d u = e1 / l1;
-    Triangle& t = out[f];
-    t.x = {Eigen::Vector2d(0, 0), Eigen::Vector2d(l1, 0), Eigen::Vector2d(e2.dot(u), e1.cross(e2).norm() / l1)};
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector2d a = t.x[k] - t.x[(k + 2) % 3], b = t.x[(k + 1) % 3] - t.x[(k + 2) % 3];
-      const double cross = std::abs(a.x() * b.y() - a.y() * b.x());
-      t.cot[k] = std::max(kMinCotangent, cross > 0 ? a.dot(b) / cross : 0.0);
-    }
-  }
-  return out;
+// ARAP's edge weights: the cotangents, clamped.
+std::vector<FlatTriangle> weighted_triangles(const ChartUV& c) {
+  std::vector<FlatTriangle> tris = flat_triangles(c);
+  for (auto& t : tris)
+    for (double& w : t.cot) w = std::max(kMinCotangent, w);
+  return tris;
 }
 
-// The rotation closest to the Jacobian of triangle t's map from x to uv.
-Eigen::Matrix2d best_rotation(const Triangle& t, const std::array<Eigen::Vector2d, 3>& uv) {
+// The rotation closest to the Jacobian of triangle t's map from x to uv:
+// the R maximising tr(Rᵀ S) for the cotangent-weighted covariance S, which
+// in 2D is the turn by atan2(S10 − S01, S00 + S11) (no SVD needed).
+Eigen::Matrix2d best_rotation(const FlatTriangle& t, const std::array<Eigen::Vector2d, 3>& uv) {
   Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
   for (int k = 0; k < 3; ++k)
     S += t.cot[k] * (uv[k] - uv[(k + 1) % 3]) * (t.x[k] - t.x[(k + 1) % 3]).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix2d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix2d U = svd.matrixU();
-  if ((U * svd.matrixV().transpose()).determinant() < 0) U.col(1) = -U.col(1);
-  return U * svd.matrixV().transpose();
+  const double c = S(0, 0) + S(1, 1), s = S(1, 0) - S(0, 1), r = std::hypot(c, s);
+  if (!(r > 0)) return Eigen::Matrix2d::Identity();
+  Eigen::Matrix2d R;
+  R << c / r, -s / r, s / r, c / r;
+  return R;
 }
 
 }  // namespace
 
 std::vector<Eigen::Vector2d> arap_uvs(const ChartUV& c, int iterations) {
   const int n = int(c.xyz.size());
-  const std::vector<Triangle> tris = isometric_triangles(c);
+  const std::vector<FlatTriangle> tris = weighted_triangles(c);
   // Vertex 0 stays where it is (the energy does not see translation);
   // unknown i is vertex i + 1.
   std::vector<Eigen::Triplet<double>> entries;

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <unordered_map>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/intersections.h>
@@ -15,8 +13,6 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_2;
 
 Point point(const Eigen::Vector2d& p) { return {p.x(), p.y()}; }
-
-std::uint64_t key(int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); }
 
 // Whether triangle b lies on the outer (right, closed) side of one of a's edges.
 bool separated_by_edge_of(const std::array<Point, 3>& a, const std::array<Point, 3>& b) {
@@ -31,16 +27,23 @@ bool separated_by_edge_of(const std::array<Point, 3>& a, const std::array<Point,
 }  // namespace
 
 Border chart_border(const std::vector<std::array<int, 3>>& tri) {
-  std::unordered_map<std::uint64_t, int> count;
-  count.reserve(tri.size() * 4);
+  // The half-edges leaving each vertex, grouped by vertex (counting sort).
+  int n = 0;
+  for (const auto& t : tri) n = std::max({n, t[0] + 1, t[1] + 1, t[2] + 1});
+  std::vector<int> first(size_t(n) + 1, 0), target(3 * tri.size());
   for (const auto& t : tri)
-    for (int k = 0; k < 3; ++k) ++count[key(t[k], t[(k + 1) % 3])];
+    for (int v : t) ++first[v + 1];
+  for (int v = 0; v < n; ++v) first[v + 1] += first[v];
+  std::vector<int> fill(first.begin(), first.end() - 1);
+  for (const auto& t : tri)
+    for (int k = 0; k < 3; ++k) target[fill[t[k]]++] = t[(k + 1) % 3];
+  auto count = [&](int a, int b) { return std::count(target.begin() + first[a], target.begin() + first[a + 1], b); };
   Border border;
   for (const auto& t : tri)
     for (int k = 0; k < 3; ++k) {
       const int a = t[k], b = t[(k + 1) % 3];
-      if (count[key(a, b)] > 1) border.manifold = false;
-      if (!count.count(key(b, a))) border.edges.push_back({a, b});
+      if (count(a, b) > 1) border.manifold = false;
+      if (count(b, a) == 0) border.edges.push_back({a, b});
     }
   return border;
 }

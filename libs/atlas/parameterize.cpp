@@ -6,23 +6,15 @@
 #include <map>
 #include <unordered_map>
 
-#include <CGAL/Simple_cartesian.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/Surface_mesh_parameterization/LSCM_parameterizer_3.h>
-#include <CGAL/Surface_mesh_parameterization/parameterize.h>
 #include <Eigen/Geometry>
 
 #include "atlas/arap.h"
 #include "atlas/injectivity.h"
+#include "atlas/lscm.h"
 #include "atlas/stretch.h"
 
 namespace lm::atlas {
 namespace {
-
-namespace SMP = CGAL::Surface_mesh_parameterization;
-using Kernel = CGAL::Simple_cartesian<double>;
-using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
-using VertexIndex = SurfaceMesh::Vertex_index;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kArapIterationsPerCheck = 8;
@@ -82,32 +74,6 @@ void normalize(ChartUV& c) {
 
 bool is_injective(const ChartUV& c) { return flipped_triangles(c.tri, c.uv) == 0 && !overlaps_itself(c.tri, c.uv); }
 
-template <typename Parameterizer>
-bool cgal_map(ChartUV& c, const Parameterizer& parameterizer) {
-  SurfaceMesh sm;
-  std::vector<VertexIndex> vertex;
-  for (const auto& p : c.xyz) vertex.push_back(sm.add_vertex({p.x(), p.y(), p.z()}));
-  for (const auto& t : c.tri)
-    if (sm.add_face(vertex[t[0]], vertex[t[1]], vertex[t[2]]) == SurfaceMesh::null_face()) return false;
-  // is_disk held: the chart has exactly one border loop.
-  auto border = SurfaceMesh::null_halfedge();
-  for (auto h : sm.halfedges())
-    if (sm.is_border(h)) {
-      border = h;
-      break;
-    }
-  if (border == SurfaceMesh::null_halfedge()) return false;
-  auto uvmap = sm.add_property_map<VertexIndex, Kernel::Point_2>("v:uv").first;
-  if (SMP::parameterize(sm, parameterizer, border, uvmap) != SMP::OK) return false;
-  for (size_t v = 0; v < vertex.size(); ++v) {
-    const auto& p = uvmap[vertex[v]];
-    c.uv[v] = {p.x(), p.y()};
-    if (!std::isfinite(c.uv[v].x()) || !std::isfinite(c.uv[v].y())) return false;
-  }
-  normalize(c);
-  return is_injective(c);
-}
-
 // ARAP from the current map, a few iterations at a time, as long as the map
 // stays injective and its stretch goes down.
 void relax_as_rigid_as_possible(ChartUV& c, const ParameterizeOptions& o, ParameterizeStats& stats) {
@@ -136,7 +102,11 @@ bool map_chart(ChartUV& c, const ParameterizeOptions& o, ParameterizeStats& stat
     return true;
   }
   if (!is_disk(c.tri, int(c.xyz.size()))) return false;
-  if (!cgal_map(c, SMP::LSCM_parameterizer_3<SurfaceMesh>())) return false;
+  std::vector<Eigen::Vector2d> uv = lscm_uvs(c, far_border_vertices(c));
+  if (uv.empty()) return false;
+  c.uv = std::move(uv);
+  normalize(c);
+  if (!is_injective(c)) return false;
   ++stats.lscm;
   if (stretch(c).l2() > o.arap_above_stretch) relax_as_rigid_as_possible(c, o, stats);
   return true;

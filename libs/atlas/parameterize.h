@@ -1,6 +1,6 @@
 // Per-chart parameterization: orthographic projection onto the chart's
-// mean plane when the chart is planar, otherwise CGAL's LSCM (Lévy et al.
-// 2002), and ARAP (Liu et al. 2008, arap.h) where it lowers the stretch. A
+// mean plane when the chart is planar, otherwise LSCM (Lévy et al. 2002,
+// lscm.h), and ARAP (Liu et al. 2008, arap.h) where it lowers the stretch. A
 // map that is not one-to-one (injectivity.h) is never kept: the chart is
 // split in two and each half is redone, down to single triangles, which
 // always project.

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "atlas/injectivity.h"
 #include "atlas/raster.h"
 #include "atlas/stretch.h"
 
@@ -14,22 +14,24 @@ namespace lm::atlas {
 namespace {
 
 double seam_length(const std::vector<ChartUV>& charts) {
-  // Border edges keyed by mesh and end positions; an edge on two charts' borders is a seam.
-  std::map<std::array<double, 7>, int> count;
-  for (const ChartUV& c : charts) {
-    std::map<std::pair<int, int>, int> directed;
-    for (const auto& t : c.tri)
-      for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
-    for (const auto& [e, n] : directed) {
-      if (directed.count({e.second, e.first})) continue;
-      Eigen::Vector3d a = c.xyz[e.first], b = c.xyz[e.second];
+  // Border edges keyed by mesh and end positions (in a fixed order); an edge on two charts' borders is a seam.
+  using Key = std::array<double, 7>;
+  std::vector<Key> border;
+  for (const ChartUV& c : charts)
+    for (const auto& e : chart_border(c.tri).edges) {
+      Eigen::Vector3d a = c.xyz[e[0]], b = c.xyz[e[1]];
       if (std::lexicographical_compare(b.data(), b.data() + 3, a.data(), a.data() + 3)) std::swap(a, b);
-      ++count[{double(c.mesh), a.x(), a.y(), a.z(), b.x(), b.y(), b.z()}];
+      border.push_back({double(c.mesh), a.x(), a.y(), a.z(), b.x(), b.y(), b.z()});
     }
-  }
+  std::sort(border.begin(), border.end());
   double length = 0;
-  for (const auto& [k, n] : count)
-    if (n >= 2) length += (Eigen::Vector3d(k[1], k[2], k[3]) - Eigen::Vector3d(k[4], k[5], k[6])).norm();
+  for (size_t i = 0; i < border.size();) {
+    size_t j = i + 1;
+    while (j < border.size() && border[j] == border[i]) ++j;
+    const Key& k = border[i];
+    if (j - i >= 2) length += (Eigen::Vector3d(k[1], k[2], k[3]) - Eigen::Vector3d(k[4], k[5], k[6])).norm();
+    i = j;
+  }
   return length;
 }
 
