@@ -22,4 +22,10 @@ struct ChartUV {
   double uv_area() const;       ///< signed, in the units of uv
 };
 
+/// The convex hull of the chart's UVs, counter-clockwise.
+std::vector<Eigen::Vector2d> uv_hull(const ChartUV& chart);
+
+/// The area of uv_hull(chart), in the units of uv.
+double uv_hull_area(const ChartUV& chart);
+
 }  // namespace lm::atlas

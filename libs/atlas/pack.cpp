@@ -7,8 +7,6 @@
 #include <numeric>
 #include <unordered_map>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/convex_hull_2.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
@@ -27,10 +25,7 @@ constexpr double kMargin = 1e-3;  // texels between a chart's bounding box and i
 
 // The angle that turns the chart's minimal-area bounding box axis-aligned.
 double min_area_box_angle(const ChartUV& c) {
-  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  std::vector<K::Point_2> points, hull;
-  for (const auto& p : c.uv) points.emplace_back(p.x(), p.y());
-  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull));
+  const std::vector<Eigen::Vector2d> hull = uv_hull(c);
   double best_area = HUGE_VAL, best_angle = 0;
   for (size_t i = 0; i < hull.size(); ++i) {
     const auto& a = hull[i];

@@ -112,11 +112,12 @@ bool map_chart(ChartUV& c, const ParameterizeOptions& o, ParameterizeStats& stat
   return true;
 }
 
-// A chart of one triangle is never split: it maps without stretch.
-bool is_too_stretched(const ChartUV& c, const ParameterizeOptions& o) {
+// Too stretched, or too sparse to pack. A chart of one triangle is never
+// split: it maps without stretch and fills its hull.
+bool should_split(const ChartUV& c, const ParameterizeOptions& o) {
   if (c.tri.size() < 2) return false;
   const StretchSums s = stretch(c);
-  return s.l2() > o.max_l2_stretch || s.linf() > o.max_linf_stretch;
+  return s.l2() > o.max_l2_stretch || s.linf() > o.max_linf_stretch || c.uv_area() < o.min_hull_fill * uv_hull_area(c);
 }
 
 // Splits a chart in two connected halves grown breadth-first from two far-apart faces.
@@ -165,7 +166,7 @@ std::array<std::vector<int>, 2> split(const ChartUV& c, const std::vector<int>& 
 std::vector<ChartUV> parameterize_chart(const Surface& surface, int mesh, const std::vector<int>& faces,
                                         const ParameterizeOptions& options, ParameterizeStats& stats) {
   ChartUV chart = make_chart(surface, mesh, faces);
-  if (map_chart(chart, options, stats) && !is_too_stretched(chart, options)) return {std::move(chart)};
+  if (map_chart(chart, options, stats) && !should_split(chart, options)) return {std::move(chart)};
   ++stats.splits;
   std::vector<ChartUV> result;
   for (const auto& half : split(chart, faces))

@@ -17,8 +17,11 @@ struct ParameterizeOptions {
   double planar_angle_deg = 1;        ///< project when every normal is this close to the mean
   double arap_above_stretch = 1.0005;  ///< try ARAP when LSCM's L2 stretch exceeds this
   int arap_iterations = 32;            ///< local/global steps at most (arap.h)
-  double max_l2_stretch = 1.01;        ///< a chart mapped with more L2 stretch is split and redone
+  double max_l2_stretch = 1.003;        ///< a chart mapped with more L2 stretch is split and redone
   double max_linf_stretch = 2;         ///< likewise for L∞ stretch
+  /// A chart covering less than this share of its UVs' convex hull (a ring
+  /// laid open, a long arc) is split too: the packer cannot use what it encloses.
+  double min_hull_fill = 0.25;
 };
 
 /// How the charts were mapped (summed over charts).
