@@ -21,6 +21,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kFirstDensity = 0.8;       // of the density at which the charts alone would fill the atlas
 constexpr double kDensityTolerance = 1.01;  // the density found is within 1% of the largest that fits
+constexpr double kGuessWindow = 1.0049;     // tries either side of a guessed density, just under 1% apart
 constexpr double kMargin = 1e-3;  // texels between a chart's bounding box and its first texel column/row
 
 // The angle that turns the chart's minimal-area bounding box axis-aligned.
@@ -230,20 +231,29 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
   }
   lo = density;
   narrow_by(best, lo);
+  // The rows a packing reaches grow with the area it covers, as density²:
+  // one that fits at d reaching row `bottom` guesses d·√(resolution / bottom) for the last row.
+  auto guess_from = [&](const Attempt& a, double d) { return d * std::sqrt(double(o.resolution) / a.bottom); };
+  double guess = guess_from(best, lo);
   // Two densities per round, packed side by side (the machine has two cores):
-  // the bracket shrinks threefold a round. Which bracket survives depends
-  // only on whether each density fits, so the result is the same at any
-  // thread count.
+  // just either side of the guess while it lies in the bracket, which then
+  // usually closes in one round, else the bracket's cube-root points. Which
+  // bracket survives depends only on whether each density fits, so the
+  // result is the same at any thread count.
   while (hi / lo > kDensityTolerance) {
-    const double step = std::cbrt(hi / lo), d1 = lo * step, d2 = lo * step * step;
+    double d1 = guess / kGuessWindow, d2 = guess * kGuessWindow;
+    if (!(d1 > lo && d2 < hi)) {
+      const double step = std::cbrt(hi / lo);
+      d1 = lo * step, d2 = lo * step * step;
+    }
     Attempt a1, a2;
     tbb::parallel_invoke([&] { a1 = try_pack(items, order, d1, o, atlas); },
                          [&] { a2 = try_pack(items, order, d2, o, second_atlas); });
     result.attempts += 2;
     if (a2.fits)
-      lo = d2, narrow_by(a2, d2), best = std::move(a2);
+      lo = d2, narrow_by(a2, d2), guess = guess_from(a2, d2), best = std::move(a2);
     else if (a1.fits)
-      lo = d1, hi = d2, narrow_by(a1, d1), best = std::move(a1);
+      lo = d1, hi = d2, narrow_by(a1, d1), guess = guess_from(a1, d1), best = std::move(a1);
     else
       hi = d1;
   }
