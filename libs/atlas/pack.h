@@ -6,7 +6,8 @@
 // bounding box (PackOptions::quarter_turns), and keeping the placement that
 // reaches least far down (occupancy.h answers where a footprint fits). With
 // no density given, the largest density that fits the atlas is searched to
-// within 1%, each try narrowing the bracket by how far it got.
+// within 1%, each packing that fits guessing the next density from how far
+// down it got.
 #pragma once
 
 #include <vector>

@@ -1,7 +1,7 @@
 // Texel rasterization of UV triangles (CONVENTIONS.md "Lightmap texels":
 // texel (x, y) covers [x, x+1) × [y, y+1) in texel units). Footprints are
-// conservative (every texel the triangle touches), for packing; coverage
-// counts texel centres inside a triangle, for the report.
+// conservative (every texel a chart touches), for packing; coverage counts
+// texel centres inside a triangle, for the report.
 #pragma once
 
 #include <array>
