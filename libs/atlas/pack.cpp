@@ -7,11 +7,10 @@
 #include <numeric>
 #include <unordered_map>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/convex_hull_2.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
+#include "atlas/injectivity.h"
 #include "atlas/occupancy.h"
 #include "atlas/raster.h"
 #include "core/error.h"
@@ -22,14 +21,12 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kFirstDensity = 0.8;       // of the density at which the charts alone would fill the atlas
 constexpr double kDensityTolerance = 1.01;  // the density found is within 1% of the largest that fits
+constexpr double kGuessWindow = 1.0049;     // tries either side of a guessed density, just under 1% apart
 constexpr double kMargin = 1e-3;  // texels between a chart's bounding box and its first texel column/row
 
 // The angle that turns the chart's minimal-area bounding box axis-aligned.
 double min_area_box_angle(const ChartUV& c) {
-  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  std::vector<K::Point_2> points, hull;
-  for (const auto& p : c.uv) points.emplace_back(p.x(), p.y());
-  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull));
+  const std::vector<Eigen::Vector2d> hull = uv_hull(c);
   double best_area = HUGE_VAL, best_angle = 0;
   for (size_t i = 0; i < hull.size(); ++i) {
     const auto& a = hull[i];
@@ -59,6 +56,13 @@ std::vector<double> orientations(const ChartUV& c, int quarter_turns) {
   return angles;
 }
 
+// What the packer needs of one chart, worked out once for all the densities tried.
+struct Item {
+  const ChartUV* chart = nullptr;
+  std::vector<double> angles;              // orientations to try
+  std::vector<std::array<int, 2>> border;  // its footprint is drawn from it
+};
+
 // One orientation of one chart at one density, in texel units.
 struct Candidate {
   double angle = 0;
@@ -71,14 +75,15 @@ std::uint64_t footprint_hash(const Footprint& f) {
   std::uint64_t h = 1469598103934665603ull;
   auto add = [&](std::uint64_t v) { h = (h ^ v) * 1099511628211ull; };
   add(std::uint64_t(f.width)), add(std::uint64_t(f.height));
-  for (const auto& row : f.rows) {
-    add(row.size());
-    for (const auto& r : row) add(std::uint64_t(r[0]) << 32 | std::uint32_t(r[1]));
+  for (int row = 0; row < f.height; ++row) {
+    add(f.row(row).size());
+    for (const auto& r : f.row(row)) add(std::uint64_t(r[0]) << 32 | std::uint32_t(r[1]));
   }
   return h;
 }
 
-Candidate make_candidate(const ChartUV& c, double angle, double density, int padding) {
+Candidate make_candidate(const Item& item, double angle, double density, int padding) {
+  const ChartUV& c = *item.chart;
   Candidate k;
   k.angle = angle;
   const double cs = std::cos(angle) * density, sn = std::sin(angle) * density;
@@ -92,7 +97,7 @@ Candidate make_candidate(const ChartUV& c, double angle, double density, int pad
   for (auto& q : p) q += k.shift;
   const int w = int(std::floor(hi.x() - lo.x() + 2 * kMargin)) + 1;
   const int h = int(std::floor(hi.y() - lo.y() + 2 * kMargin)) + 1;
-  k.shape = make_shape(conservative_footprint(c.tri, p, w, h), padding);
+  k.shape = make_shape(conservative_footprint(item.border, p, w, h), padding);
   k.hash = footprint_hash(k.shape.padded);
   return k;
 }
@@ -110,21 +115,22 @@ struct Attempt {
   std::vector<Placement> placement;                // per chart
 };
 
-Attempt try_pack(const std::vector<ChartUV>& charts, const std::vector<std::vector<double>>& angles,
-                 const std::vector<int>& order, double density, const PackOptions& o) {
+// Packs the items at `density` into `atlas` (cleared first), in `order`.
+Attempt try_pack(const std::vector<Item>& items, const std::vector<int>& order, double density, const PackOptions& o,
+                 Occupancy& atlas) {
   Attempt a;
-  a.candidates.resize(charts.size());
-  tbb::parallel_for(size_t(0), charts.size(), [&](size_t i) {
-    for (double angle : angles[i]) a.candidates[i].push_back(make_candidate(charts[i], angle, density, o.padding));
+  a.candidates.resize(items.size());
+  tbb::parallel_for(size_t(0), items.size(), [&](size_t i) {
+    for (double angle : items[i].angles) a.candidates[i].push_back(make_candidate(items[i], angle, density, o.padding));
   });
-  std::vector<long long> texels(charts.size());
+  std::vector<long long> texels(items.size());
   long long remaining = 0;
-  for (size_t i = 0; i < charts.size(); ++i) remaining += texels[i] = a.candidates[i][0].shape.raw.texels();
-  Occupancy atlas(o.resolution);
+  for (size_t i = 0; i < items.size(); ++i) remaining += texels[i] = a.candidates[i][0].shape.raw.texels();
+  atlas.clear();
   // Occupancy only grows, so a shape that did not fit above row y never will:
   // identical footprints (repeated objects) start where the last one ended.
   std::unordered_map<std::uint64_t, int> first_row;
-  a.placement.resize(charts.size());
+  a.placement.resize(items.size());
   const long long total = remaining;
   for (int i : order) {
     a.placed_share = 1 - double(remaining) / double(total);
@@ -180,10 +186,10 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
   PackResult result;
   if (charts.empty()) return result;
   std::vector<double> area(charts.size());
-  std::vector<std::vector<double>> angles(charts.size());
+  std::vector<Item> items(charts.size());
   tbb::parallel_for(size_t(0), charts.size(), [&](size_t i) {
     area[i] = charts[i].surface_area();
-    angles[i] = orientations(charts[i], std::clamp(o.quarter_turns, 1, 4));
+    items[i] = {&charts[i], orientations(charts[i], std::clamp(o.quarter_turns, 1, 4)), chart_border(charts[i].tri).edges};
   });
   std::vector<int> order(charts.size());
   std::iota(order.begin(), order.end(), 0);
@@ -191,7 +197,8 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
   const std::string what = std::to_string(charts.size()) + " charts with " + std::to_string(o.padding) +
                            " texels of padding";
   if (o.texels_per_unit > 0) {
-    const Attempt a = try_pack(charts, angles, order, o.texels_per_unit, o);
+    Occupancy atlas(o.resolution);
+    const Attempt a = try_pack(items, order, o.texels_per_unit, o, atlas);
     result.attempts = 1;
     if (!a.fits)
       throw Error("a " + std::to_string(o.resolution) + "x" + std::to_string(o.resolution) + " atlas cannot hold the " +
@@ -205,12 +212,14 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
   // At `full` density the charts alone would cover the whole atlas.
   const double full = o.resolution / std::sqrt(total);
   double lo = 0, hi = full, density = kFirstDensity * full;
+  // One atlas for each of the two packings that run at once, reused: making one is a good part of a packing.
+  Occupancy atlas(o.resolution), second_atlas(o.resolution);
   Attempt best;
   // A packing's height grows at least linearly with the density, so one that
   // reaches row `bottom` rules out densities past resolution / bottom times its own.
   auto narrow_by = [&](const Attempt& a, double d) { hi = std::min(hi, d * o.resolution / a.bottom * 1.01); };
   for (;;) {
-    best = try_pack(charts, angles, order, density, o);
+    best = try_pack(items, order, density, o, atlas);
     ++result.attempts;
     if (best.fits) break;
     hi = density;
@@ -222,20 +231,29 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
   }
   lo = density;
   narrow_by(best, lo);
+  // The rows a packing reaches grow with the area it covers, as density²:
+  // one that fits at d reaching row `bottom` guesses d·√(resolution / bottom) for the last row.
+  auto guess_from = [&](const Attempt& a, double d) { return d * std::sqrt(double(o.resolution) / a.bottom); };
+  double guess = guess_from(best, lo);
   // Two densities per round, packed side by side (the machine has two cores):
-  // the bracket shrinks threefold a round. Which bracket survives depends
-  // only on whether each density fits, so the result is the same at any
-  // thread count.
+  // just either side of the guess while it lies in the bracket, which then
+  // usually closes in one round, else the bracket's cube-root points. Which
+  // bracket survives depends only on whether each density fits, so the
+  // result is the same at any thread count.
   while (hi / lo > kDensityTolerance) {
-    const double step = std::cbrt(hi / lo), d1 = lo * step, d2 = lo * step * step;
+    double d1 = guess / kGuessWindow, d2 = guess * kGuessWindow;
+    if (!(d1 > lo && d2 < hi)) {
+      const double step = std::cbrt(hi / lo);
+      d1 = lo * step, d2 = lo * step * step;
+    }
     Attempt a1, a2;
-    tbb::parallel_invoke([&] { a1 = try_pack(charts, angles, order, d1, o); },
-                         [&] { a2 = try_pack(charts, angles, order, d2, o); });
+    tbb::parallel_invoke([&] { a1 = try_pack(items, order, d1, o, atlas); },
+                         [&] { a2 = try_pack(items, order, d2, o, second_atlas); });
     result.attempts += 2;
     if (a2.fits)
-      lo = d2, narrow_by(a2, d2), best = std::move(a2);
+      lo = d2, narrow_by(a2, d2), guess = guess_from(a2, d2), best = std::move(a2);
     else if (a1.fits)
-      lo = d1, hi = d2, narrow_by(a1, d1), best = std::move(a1);
+      lo = d1, hi = d2, narrow_by(a1, d1), guess = guess_from(a1, d1), best = std::move(a1);
     else
       hi = d1;
   }
