@@ -4,6 +4,11 @@
 
 #include <complex>
 
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_parameterization/LSCM_parameterizer_3.h>
+#include <CGAL/Surface_mesh_parameterization/Two_vertices_parameterizer_3.h>
+#include <CGAL/Surface_mesh_parameterization/parameterize.h>
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
@@ -55,6 +60,28 @@ double levy_energy(const ChartUV& c, const std::vector<Eigen::Vector2d>& uv) {
   return e;
 }
 
+// CGAL's LSCM of the chart, `pinned[0]` at (0, 0.5) and `pinned[1]` at (1, 0.5)
+// (what Two_vertices_parameterizer_3 does with the vertices it is given).
+std::vector<Eigen::Vector2d> cgal_lscm_uvs(const ChartUV& c, const std::array<int, 2>& pinned) {
+  namespace SMP = CGAL::Surface_mesh_parameterization;
+  using Kernel = CGAL::Simple_cartesian<double>;
+  using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+  SurfaceMesh sm;
+  std::vector<SurfaceMesh::Vertex_index> vertex;
+  for (const auto& p : c.xyz) vertex.push_back(sm.add_vertex({p.x(), p.y(), p.z()}));
+  for (const auto& t : c.tri) sm.add_face(vertex[t[0]], vertex[t[1]], vertex[t[2]]);
+  auto border = SurfaceMesh::null_halfedge();
+  for (auto h : sm.halfedges())
+    if (sm.is_border(h)) border = h;
+  auto uvmap = sm.add_property_map<SurfaceMesh::Vertex_index, Kernel::Point_2>("v:uv").first;
+  using Pins = SMP::Two_vertices_parameterizer_3<SurfaceMesh>;
+  const SMP::LSCM_parameterizer_3<SurfaceMesh, Pins> lscm(Pins(vertex[pinned[0]], vertex[pinned[1]]));
+  EXPECT_EQ(SMP::parameterize(sm, lscm, border, uvmap), SMP::OK);
+  std::vector<Eigen::Vector2d> uv;
+  for (const auto v : vertex) uv.emplace_back(uvmap[v].x(), uvmap[v].y());
+  return uv;
+}
+
 TEST(Lscm, FlattensAPlanarChartWithoutStretch) {
   ChartUV c = height_field(8, 0);
   c.uv = lscm_uvs(c, far_border_vertices(c));
@@ -84,6 +111,29 @@ TEST(Lscm, MinimisesLevysEnergyOnACurvedChart) {
     }
     EXPECT_GT(levy_energy(c, plus), e) << "trial " << trial;
     EXPECT_GT(levy_energy(c, minus), e) << "trial " << trial;
+  }
+}
+
+// CGAL's LSCM with the same two vertices pinned, moved back by the similarity
+// between the two pairs of pins (its energy does not see similarities), is
+// nearly our map, and its Lévy energy is no lower: CGAL weights the
+// per-triangle terms a little differently from the paper's energy, which is
+// the one we minimise (CGAL's is 1.006× ours at bend 0.4, 1.01× at bend 1;
+// its vertices lie within 1% of the chord of ours).
+TEST(Lscm, IsCgalsLscmAtLevysEnergyOrLower) {
+  for (const double bend : {0.0, 0.4, 1.0}) {
+    const ChartUV c = height_field(12, bend);
+    const std::array<int, 2> pins = far_border_vertices(c);
+    const std::vector<Eigen::Vector2d> ours = lscm_uvs(c, pins), cgal = cgal_lscm_uvs(c, pins);
+    ASSERT_EQ(ours.size(), cgal.size());
+    const double chord = ours[pins[1]].x();
+    ASSERT_GT(chord, 0);
+    std::vector<Eigen::Vector2d> cgal_in_ours(cgal.size());
+    for (size_t v = 0; v < cgal.size(); ++v) {
+      cgal_in_ours[v] = (cgal[v] - Eigen::Vector2d(0, 0.5)) * chord;
+      EXPECT_LT((cgal_in_ours[v] - ours[v]).norm(), 1e-2 * chord) << "bend " << bend << ", vertex " << v;
+    }
+    EXPECT_LE(levy_energy(c, ours), levy_energy(c, cgal_in_ours) + 1e-20) << "bend " << bend;
   }
 }
 
