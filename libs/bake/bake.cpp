@@ -46,22 +46,31 @@ class DenormalsOff {
 struct TilePoints {
   std::vector<SurfacePoint> points;
   std::vector<std::uint64_t> keys;
-  std::vector<int> owner;  ///< texel of each point
+  std::vector<int> owner;       ///< texel of each point
+  std::vector<double> weight;   ///< share of its texel's footprint
 };
 
-// Fallback positions inside a texel, the centre first, then outwards.
+// The fallback grid: kFallbackGrid² positions evenly inside the footprint,
+// (i + 1) / (kFallbackGrid + 1) along each side (the quarter points for 3).
+// The lookup reads a texel through the bilinear tent, which weighs its centre
+// more than its rim, so a visible sliver at the rim should count for less
+// than its area: positions kept off the rim do that.
 std::vector<Eigen::Vector2d> fallback_offsets() {
   std::vector<Eigen::Vector2d> offsets;
+  const double step = 1.0 / (kFallbackGrid + 1);
   for (int j = 0; j < kFallbackGrid; ++j) {
-    for (int i = 0; i < kFallbackGrid; ++i) offsets.emplace_back((i + 0.5) / kFallbackGrid, (j + 0.5) / kFallbackGrid);
+    for (int i = 0; i < kFallbackGrid; ++i) offsets.emplace_back((i + 1) * step, (j + 1) * step);
   }
-  std::stable_sort(offsets.begin(), offsets.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a - Eigen::Vector2d(0.5, 0.5)).squaredNorm() < (b - Eigen::Vector2d(0.5, 0.5)).squaredNorm();
-  });
   return offsets;
 }
 
-// The valid sample points of one texel; false when it has none.
+// Adds the valid sample points of one texel, each weighted by its share of
+// the footprint: the K×K supersamples or, when all of them lie inside
+// geometry, the fallback grid. A position inside geometry gets no light (it
+// is where the true irradiance is 0) and adds no point, so a texel across
+// the foot of a wall keeps its visible part's light in proportion to that
+// part's area, and a texel wholly inside stays black. False when no
+// position is valid.
 bool texel_points(const BakeScene& scene, const TexelCover& cover, const BakeOptions& options, int x, int y,
                   TilePoints& out, BakeStats& stats) {
   const int texel = y * cover.width + x;
@@ -69,33 +78,31 @@ bool texel_points(const BakeScene& scene, const TexelCover& cover, const BakeOpt
   const int K = options.supersample;
   Rng jitter(options.seed, std::uint64_t(texel));
   bool any = false;
-  auto try_point = [&](const Eigen::Vector2d& offset, std::uint64_t sub) {
+  auto try_point = [&](const Eigen::Vector2d& offset, std::uint64_t sub, double weight) {
     const Eigen::Vector2d uv((x + offset.x()) / cover.width, (y + offset.y()) / cover.height);
     const SurfacePoint sp = surface_point(scene.geometry, cover, texel, uv);
     const std::uint64_t key = std::uint64_t(texel) * kKeysPerTexel + sub;
     if (sp.triangle < 0 ||
         !is_valid_point(*scene.trace, scene.geometry, sp, validity, options.seed, key, stats.rays_validity)) {
-      return false;
+      return;
     }
     out.points.push_back(sp);
     out.keys.push_back(key);
     out.owner.push_back(texel);
+    out.weight.push_back(weight);
     any = true;
-    return true;
   };
   for (int sy = 0; sy < K; ++sy) {
     for (int sx = 0; sx < K; ++sx) {
       // K = 1 bakes the texel centre itself; K > 1 jitters within each stratum.
       const double jx = K == 1 ? 0.5 : jitter.uniform(), jy = K == 1 ? 0.5 : jitter.uniform();
-      try_point({(sx + jx) / K, (sy + jy) / K}, std::uint64_t(sy * K + sx));
+      try_point({(sx + jx) / K, (sy + jy) / K}, std::uint64_t(sy * K + sx), 1.0 / (K * K));
     }
   }
   if (any) return true;
   static const std::vector<Eigen::Vector2d> fallbacks = fallback_offsets();
-  for (std::size_t f = 0; f < fallbacks.size(); ++f) {
-    if (try_point(fallbacks[f], 64 + f)) return true;
-  }
-  return false;
+  for (std::size_t f = 0; f < fallbacks.size(); ++f) try_point(fallbacks[f], 64 + f, 1.0 / double(fallbacks.size()));
+  return any;
 }
 
 std::vector<Vector3d> integrate(const BakeScene& scene, const BakeOptions& options, const TilePoints& tile,
@@ -127,7 +134,7 @@ std::vector<Vector3d> integrate(const BakeScene& scene, const BakeOptions& optio
 // Bakes one tile into its own texels; returns its statistics (counted in a
 // local, so that threads never share a cache line of counters).
 BakeStats bake_tile(const BakeScene& scene, const TexelCover& cover, const BakeOptions& options, int tx, int ty,
-                    Image& lightmap, std::vector<char>& invalid) {
+                    Image& lightmap) {
   const DenormalsOff denormals_off;
   BakeStats stats;
   const int x0 = tx * options.tile_size, y0 = ty * options.tile_size;
@@ -138,23 +145,19 @@ BakeStats bake_tile(const BakeScene& scene, const TexelCover& cover, const BakeO
       if (!cover.is_covered(y * cover.width + x)) continue;
       ++stats.texels_covered;
       lightmap.at(3, x, y) = 1.0f;
-      if (!texel_points(scene, cover, options, x, y, tile, stats)) {
-        invalid[lightmap.offset(x, y)] = 1;
-        ++stats.texels_invalid;
-      }
+      if (!texel_points(scene, cover, options, x, y, tile, stats)) ++stats.texels_invalid;
     }
   }
   if (tile.points.empty()) return stats;
   stats.sample_points += tile.points.size();
   const std::vector<Vector3d> E = integrate(scene, options, tile, stats);
-  // Points of a texel are consecutive: average them in order.
+  // Points of a texel are consecutive: add up their weighted values in order.
   for (std::size_t begin = 0; begin < E.size();) {
     std::size_t end = begin;
     Vector3d sum = Vector3d::Zero();
-    while (end < E.size() && tile.owner[end] == tile.owner[begin]) sum += E[end++];
-    const Vector3d mean = sum / double(end - begin);
+    for (; end < E.size() && tile.owner[end] == tile.owner[begin]; ++end) sum += tile.weight[end] * E[end];
     const auto texel = std::size_t(tile.owner[begin]);
-    for (int c = 0; c < 3; ++c) lightmap.channels[std::size_t(c)].texels[texel] = float(mean[c]);
+    for (int c = 0; c < 3; ++c) lightmap.channels[std::size_t(c)].texels[texel] = float(sum[c]);
     begin = end;
   }
   return stats;
@@ -165,7 +168,6 @@ BakeStats bake_tile(const BakeScene& scene, const TexelCover& cover, const BakeO
 void BakeStats::add(const BakeStats& o) {
   texels_covered += o.texels_covered;
   texels_invalid += o.texels_invalid;
-  texels_filled += o.texels_filled;
   sample_points += o.sample_points;
   rays_validity += o.rays_validity;
   rays_shadow += o.rays_shadow;
@@ -204,20 +206,18 @@ BakeResult bake(const BakeScene& scene, const BakeOptions& options, const std::s
   const TexelCover cover = rasterize(scene.geometry, W, H);
   BakeResult result;
   result.lightmap = Image(W, H, lightmap_channels(), 0.0f);
-  std::vector<char> invalid(std::size_t(W) * std::size_t(H), 0);
   const int tiles_x = (W + options.tile_size - 1) / options.tile_size;
   const int tiles_y = (H + options.tile_size - 1) / options.tile_size;
   std::vector<BakeStats> tile_stats(std::size_t(tiles_x) * std::size_t(tiles_y));
   std::atomic<int> done{0};  // only for progress: never decides a value
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& r) {
     for (int t = r.begin(); t != r.end(); ++t) {
-      tile_stats[std::size_t(t)] = bake_tile(scene, cover, options, t % tiles_x, t / tiles_x, result.lightmap, invalid);
+      tile_stats[std::size_t(t)] = bake_tile(scene, cover, options, t % tiles_x, t / tiles_x, result.lightmap);
       const int finished = ++done;
       if (progress) progress(double(finished) / (tiles_x * tiles_y));
     }
   });
   for (const BakeStats& s : tile_stats) result.stats.add(s);
-  result.stats.texels_filled = std::uint64_t(fill_invalid(result.lightmap, invalid, options.fill_rings));
   result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

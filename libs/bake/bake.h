@@ -30,7 +30,6 @@ struct BakeOptions {
   std::uint64_t seed = 0;
   int early_exit_samples = 8;  ///< direct: first batch per point; 0 = no early exit
   int validity_rays = 16;      ///< back-face test rays per sample point; 0 = off
-  int fill_rings = 1;          ///< rings of invalid texels filled from valid neighbours
   int tile_size = 16;          ///< texels per tile side (a TBB work item)
 };
 
@@ -41,8 +40,7 @@ inline constexpr int kMaxSupersample = 8;
 
 struct BakeStats {
   std::uint64_t texels_covered = 0;
-  std::uint64_t texels_invalid = 0;   ///< covered texels without a valid sample point
-  std::uint64_t texels_filled = 0;    ///< of those, filled from neighbours
+  std::uint64_t texels_invalid = 0;   ///< covered texels wholly inside geometry (left black)
   std::uint64_t sample_points = 0;    ///< valid points integrated
   std::uint64_t rays_validity = 0;
   std::uint64_t rays_shadow = 0;      ///< direct occlusion rays

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "bake/sampling.h"
 #include "core/random.h"
@@ -66,38 +67,6 @@ bool is_valid_point(const lm::trace::TraceScene& scene, const Geometry& geometry
     if (back + (options.rays - begin) <= limit) return true;  // the rest cannot tip it
   }
   return back <= limit;
-}
-
-int fill_invalid(Image& lightmap, std::vector<char>& invalid, int rings) {
-  const int w = lightmap.width, h = lightmap.height;
-  int filled = 0;
-  for (int ring = 0; ring < rings; ++ring) {
-    std::vector<std::size_t> done;
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        if (!invalid[lightmap.offset(x, y)]) continue;
-        double sum[3] = {0, 0, 0};
-        int count = 0;
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int nx = x + dx, ny = y + dy;
-            if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-            const std::size_t o = lightmap.offset(nx, ny);
-            if (invalid[o] || lightmap.channels[3].texels[o] <= 0.0f) continue;
-            for (int c = 0; c < 3; ++c) sum[c] += lightmap.channels[std::size_t(c)].texels[o];
-            ++count;
-          }
-        }
-        if (count == 0) continue;
-        for (int c = 0; c < 3; ++c) lightmap.at(c, x, y) = float(sum[c] / count);
-        done.push_back(lightmap.offset(x, y));
-      }
-    }
-    for (std::size_t o : done) invalid[o] = 0;
-    filled += int(done.size());
-    if (done.empty()) break;
-  }
-  return filled;
 }
 
 }  // namespace lm::bake

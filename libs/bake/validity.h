@@ -1,18 +1,19 @@
 // Texel validity: a sample point that sees back faces in most directions
 // lies inside geometry (a wall pushed into the floor, the floor under a box
-// standing on it). Such a point is dropped: the texel bakes from its other
-// sample points or, when none is valid, from fallback positions inside its
-// footprint; a texel with no valid point at all is marked invalid and
-// filled from valid neighbours, so it neither leaks light nor spreads
-// shadow through a wall (cf. Unity's and Bakery's texel validity).
+// standing on it), where no light arrives. Such a point is not integrated:
+// it counts as irradiance 0 in its texel's mean over the footprint. A
+// texel none of whose K×K points is valid tries a finer grid over its
+// footprint (libs/bake/bake.cpp), so a texel across the foot of a wall
+// keeps its visible part's light weighted by that part's area, and a texel
+// wholly inside geometry stays black: no light under a box, and no
+// neighbour's light spread across a wall into it (cf. the invalid texels
+// of Unity's and Bakery's bakers, which fill them from neighbours instead).
 #pragma once
 
 #include <cstdint>
-#include <vector>
 
 #include "bake/geometry.h"
 #include "bake/rasterize.h"
-#include "core/image.h"
 #include "trace/trace_scene.h"
 
 namespace lm::bake {
@@ -28,10 +29,5 @@ struct ValidityOptions {
 bool is_valid_point(const lm::trace::TraceScene& scene, const Geometry& geometry, const SurfacePoint& point,
                     const ValidityOptions& options, std::uint64_t seed, std::uint64_t key,
                     std::uint64_t& rays_traced);
-
-/// Fills R, G, B of texels with `invalid` set from the mean of their valid
-/// 8-neighbours, `rings` rings deep (each ring sees the previous one as
-/// valid); returns how many texels were filled. Deeper invalid texels stay black.
-int fill_invalid(Image& lightmap, std::vector<char>& invalid, int rings);
 
 }  // namespace lm::bake

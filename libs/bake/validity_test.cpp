@@ -2,10 +2,13 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include <gtest/gtest.h>
 
 #include "bake/bake.h"
 #include "bake/test_scenes.h"
+#include "core/bilinear.h"
 
 namespace lm::bake {
 namespace {
@@ -55,8 +58,9 @@ void expect_no_acne_and_no_leaks(double scale) {
       if (shadow > 0.0) {  // clear of box and shadow: fully lit, no acne
         EXPECT_NEAR(E / lit, 1.0, 1e-5) << "scale " << scale << " texel " << x << "," << y;
         ++checked_lit;
-      } else if (under_box < -1.5 || (shadow < 0.0 && under_box > 0.0)) {
-        // Past the one filled ring under the box, or in its shadow: no light leaks in.
+      } else if (under_box < -0.5 || (shadow < 0.0 && under_box > 0.0)) {
+        // Centre under the box (the footprint then lies wholly under it, the box's
+        // sides being on texel edges), or in its shadow: no light leaks in.
         EXPECT_EQ(E, 0.0f) << "scale " << scale << " texel " << x << "," << y;
         ++checked_dark;
       }
@@ -71,6 +75,81 @@ TEST(Validity, BoxOnAFloorLeaksNoLightUnderItAndCastsNoAcne) { expect_no_acne_an
 TEST(Validity, MillimetreSceneBakesWithoutAcneOrLeaks) { expect_no_acne_and_no_leaks(1e-3); }
 TEST(Validity, TenKilometreSceneBakesWithoutAcneOrLeaks) { expect_no_acne_and_no_leaks(1e4); }
 
+// The box of BoxOnFloor turned by `degrees` about the vertical, so that its
+// foot crosses texels at every offset; a point q of the floor lies under it
+// when |R⁻¹q| < s/2 on both axes.
+struct TurnedBoxOnFloor {
+  lm::scene::Scene scene;
+  Eigen::Rotation2Dd turn;
+  static constexpr double kSide = 1.0;
+  static constexpr int kRes = BoxOnFloor::kRes;
+  static constexpr double kTexel = 4 * kSide / kRes;
+  explicit TurnedBoxOnFloor(double degrees) : scene(BoxOnFloor(kSide).scene), turn(degrees * M_PI / 180) {
+    lm::scene::MatrixX3d& V = scene.meshes.back().V;
+    for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(i).head<2>() = (turn * Eigen::Vector2d(V.row(i).head<2>())).transpose();
+  }
+  bool is_under_box(const Eigen::Vector2d& q) const {
+    return (turn.inverse() * q).cwiseAbs().maxCoeff() < kSide / 2;
+  }
+  // The true irradiance near the two sides facing the sun (outward normal
+  // against +x): lit outside, 0 under the box; no shadow reaches there.
+  double truth(const Eigen::Vector2d& q) const { return is_under_box(q) ? 0.0 : 1000 * std::cos(M_PI / 4); }
+  double lookup(const Image& map, const Eigen::Vector2d& q) const {
+    return bilinear(map, 0, q.x() / (4 * kSide) + 0.5, q.y() / (4 * kSide) + 0.5);
+  }
+};
+
+// Squared error of the bilinear lookup of `map`, integrated over a band of
+// ±3 texels across the sunlit sides of the box (both the lit floor and the
+// floor under the box), 3 texels clear of the corners; m²·lx².
+double foot_error(const TurnedBoxOnFloor& setup, const Image& map) {
+  const double texel = TurnedBoxOnFloor::kTexel, half = TurnedBoxOnFloor::kSide / 2;
+  const int steps = 200;
+  double sum = 0.0;
+  for (const Eigen::Vector2d& outward : {Eigen::Vector2d(-1, 0), Eigen::Vector2d(0, 1), Eigen::Vector2d(0, -1)}) {
+    const Eigen::Vector2d n = setup.turn * outward, t(-n.y(), n.x());
+    if (n.x() >= 0) continue;
+    for (int i = 0; i < steps; ++i) {
+      for (int j = 0; j < steps; ++j) {
+        const double along = (half - 3 * texel) * (2 * (i + 0.5) / steps - 1);
+        const double across = 3 * texel * (2 * (j + 0.5) / steps - 1);
+        const Eigen::Vector2d q = half * n + along * t + across * n;
+        const double e = setup.lookup(map, q) - setup.truth(q);
+        sum += e * e;
+      }
+    }
+  }
+  return sum * (2 * (half - 3 * texel) / steps) * (6 * texel / steps);
+}
+
+// What a baker sampling each texel at its centre gets at best: the exact
+// irradiance there (0 under the box).
+Image centre_samples(const TurnedBoxOnFloor& setup, const Image& like) {
+  Image centres = like;
+  for (int y = 0; y < centres.height; ++y) {
+    for (int x = 0; x < centres.width; ++x) {
+      const Eigen::Vector2d q(texel_world(x, centres.width, 4.0), texel_world(y, centres.height, 4.0));
+      for (int c = 0; c < 3; ++c) centres.at(c, x, y) = float(setup.truth(q));
+    }
+  }
+  return centres;
+}
+
+TEST(Validity, FootOfABoxReadsAsCloseToTheTruthAsCentreSamplesOfIt) {
+  // Between texel centres the lookup blurs the step at the foot whatever the
+  // texels hold; light spread from the lit floor under the box adds to it.
+  // Turned by 5° to 45°, the foot crosses texels at every offset.
+  for (double degrees = 5; degrees <= 45; degrees += 5) {
+    const TurnedBoxOnFloor setup(degrees);
+    BakeOptions options;
+    options.resolution = TurnedBoxOnFloor::kRes;
+    const Image baked = bake(prepare(setup.scene, "t"), options, "t").lightmap;
+    const double ours = foot_error(setup, baked), reference = foot_error(setup, centre_samples(setup, baked));
+    EXPECT_GT(reference, 0.0);
+    EXPECT_LE(ours, reference) << degrees << "°: ours / centre samples = " << ours / reference;
+  }
+}
+
 TEST(Validity, PointUnderABoxIsInvalidAndPointBesideItValid) {
   const BoxOnFloor setup(1.0);
   const BakeScene prepared = prepare(setup.scene, "t");
@@ -81,19 +160,6 @@ TEST(Validity, PointUnderABoxIsInvalidAndPointBesideItValid) {
   EXPECT_FALSE(is_valid_point(*prepared.trace, prepared.geometry, under, {}, 0, 1, rays));
   EXPECT_TRUE(is_valid_point(*prepared.trace, prepared.geometry, beside, {}, 0, 2, rays));
   EXPECT_GT(rays, 0u);
-}
-
-TEST(Validity, FillTakesTheMeanOfValidNeighboursOneRingDeep) {
-  Image map(5, 1, lightmap_channels(), 0.0f);
-  for (int x = 0; x < 5; ++x) map.at(3, x, 0) = 1.0f;
-  map.at(0, 0, 0) = 2.0f;
-  map.at(0, 4, 0) = 4.0f;
-  std::vector<char> invalid{0, 1, 1, 1, 0};
-  EXPECT_EQ(fill_invalid(map, invalid, 1), 2);
-  EXPECT_EQ(map.at(0, 1, 0), 2.0f);
-  EXPECT_EQ(map.at(0, 3, 0), 4.0f);
-  EXPECT_EQ(map.at(0, 2, 0), 0.0f);  // two texels from any valid one
-  EXPECT_EQ(invalid[2], 1);
 }
 
 }  // namespace

@@ -46,7 +46,6 @@ lm::exr::Attributes attributes(const Args& args, const lm::bake::BakeOptions& o,
   put("validity_rays", o.validity_rays);
   put("texels_covered", s.texels_covered);
   put("texels_invalid", s.texels_invalid);
-  put("texels_filled", s.texels_filled);
   put("sample_points", s.sample_points);
   put("early_exit_points", s.early_exits);
   put("penumbra_points", s.penumbra_points);
