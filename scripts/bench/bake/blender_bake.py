@@ -105,6 +105,9 @@ def configure(scene, samples, threads, margin):
     scene.render.engine = "CYCLES"
     scene.cycles.device = "CPU"
     scene.cycles.samples = samples
+    # Adaptive sampling (on by default since 3.0) stops a texel once its noise
+    # estimate is low: 256 samples then cost what 64 do. Every texel takes them all.
+    scene.cycles.use_adaptive_sampling = False
     scene.cycles.use_denoising = False
     scene.render.threads_mode = "FIXED"
     scene.render.threads = threads
