@@ -106,9 +106,10 @@ double foot_error(const TurnedBoxOnFloor& setup, const Image& map) {
   const double texel = TurnedBoxOnFloor::kTexel, half = TurnedBoxOnFloor::kSide / 2;
   const int steps = 200;
   double sum = 0.0;
-  for (const Eigen::Vector2d& outward : {Eigen::Vector2d(-1, 0), Eigen::Vector2d(0, 1), Eigen::Vector2d(0, -1)}) {
+  for (const Eigen::Vector2d& outward : {Eigen::Vector2d(1, 0), Eigen::Vector2d(-1, 0), Eigen::Vector2d(0, 1),
+                                        Eigen::Vector2d(0, -1)}) {
     const Eigen::Vector2d n = setup.turn * outward, t(-n.y(), n.x());
-    if (n.x() >= 0) continue;
+    if (n.x() >= 0) continue;  // a side in the sun's direction casts the shadow
     for (int i = 0; i < steps; ++i) {
       for (int j = 0; j < steps; ++j) {
         const double along = (half - 3 * texel) * (2 * (i + 0.5) / steps - 1);
@@ -123,7 +124,7 @@ double foot_error(const TurnedBoxOnFloor& setup, const Image& map) {
 }
 
 // What a baker sampling each texel at its centre gets at best: the exact
-// irradiance there (0 under the box).
+// irradiance there (0 under the box), wherever foot_error reads it.
 Image centre_samples(const TurnedBoxOnFloor& setup, const Image& like) {
   Image centres = like;
   for (int y = 0; y < centres.height; ++y) {
