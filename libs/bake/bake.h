@@ -1,8 +1,9 @@
 // The baker: rasterize receivers into lightmap texels, find each texel's
 // sample points (validity, supersampling), run the asked integrator over
 // tiles of texels in parallel (TBB) and write irradiance and coverage.
-// Every texel's random numbers come from lm::Rng(seed, texel index · 64 +
-// sub-sample), so the lightmap is byte-identical at any thread count.
+// Every texel's random numbers come from lm::Rng(seed, texel index · 128 +
+// point: its supersamples, then its fallback positions), so the lightmap is
+// byte-identical at any thread count.
 #pragma once
 
 #include <cstdint>
