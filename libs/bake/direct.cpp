@@ -84,13 +84,27 @@ struct Visibility {
 };
 
 // The shadow rays of one pass over area-light samples and, per ray, its
-// point (index into the batch) and unshadowed estimate f. Kept per thread
-// and reused, so that passes allocate nothing once warm.
+// point (index into the batch) and unshadowed estimate f; also the pass's
+// (0,2)-sequence bits, which every point shifts by its own amount. Kept per
+// thread and only ever grown, so that passes allocate nothing once warm.
 struct AreaPass {
+  std::vector<Bits02> sequence;
   std::vector<OcclusionRay> rays;
   std::vector<std::uint32_t> owner;
   std::vector<Vector3d> f;
-  void clear() { rays.clear(); owner.clear(); f.clear(); }
+  std::size_t count = 0;  ///< rays of this pass
+
+  void start(int first, int last, std::size_t points) {
+    sequence.clear();
+    for (int s = first; s < last; ++s) sequence.push_back(bits_02(std::uint32_t(s)));
+    const std::size_t most = points * sequence.size();
+    if (rays.size() < most) {
+      rays.resize(most);
+      owner.resize(most);
+      f.resize(most);
+    }
+    count = 0;
+  }
 };
 
 void trace_area_samples(const LightSet& lights, const AreaLightPicker& picker, const TraceScene& scene,
@@ -98,13 +112,13 @@ void trace_area_samples(const LightSet& lights, const AreaLightPicker& picker, c
                         int first, int last, std::vector<Visibility>& vis, std::size_t begin,
                         DirectStats& stats) {
   thread_local AreaPass pass;
-  pass.clear();
+  pass.start(first, last, which.size());
   const double eps = scene.ray_offset();
   for (std::size_t i : which) {
     Visibility& v = vis[i - begin];
     const SurfacePoint& point = points[i];
-    for (int s = first; s < last; ++s) {
-      Eigen::Vector2d u = sample_02(std::uint32_t(s), v.shift_x, v.shift_y);
+    for (const Bits02& bits : pass.sequence) {
+      Eigen::Vector2d u = shifted_02(bits, v.shift_x, v.shift_y);
       double probability = 1.0;
       const AreaLight& light = lights.area[std::size_t(picker.pick(u.x(), probability))];
       const Vector3d w = area_light_point(light, u) - point.p;
@@ -112,14 +126,15 @@ void trace_area_samples(const LightSet& lights, const AreaLightPicker& picker, c
       if (!(weight > 0.0)) continue;
       const Vector3d f = light.radiance * (weight / probability);
       v.sum_f += f;
-      pass.rays.push_back(area_shadow_ray(point, w, light.normal, eps));
-      pass.owner.push_back(std::uint32_t(i - begin));
-      pass.f.push_back(f);
+      pass.rays[pass.count] = area_shadow_ray(point, w, light.normal, eps);
+      pass.owner[pass.count] = std::uint32_t(i - begin);
+      pass.f[pass.count] = f;
+      ++pass.count;
     }
   }
-  scene.occluded(pass.rays.data(), pass.rays.size(), true);
-  stats.rays += pass.rays.size();
-  for (std::size_t k = 0; k < pass.rays.size(); ++k) {
+  scene.occluded(pass.rays.data(), pass.count, true);
+  stats.rays += pass.count;
+  for (std::size_t k = 0; k < pass.count; ++k) {
     Visibility& v = vis[pass.owner[k]];
     if (lm::trace::is_blocked(pass.rays[k])) {
       ++v.blocked;

@@ -95,20 +95,17 @@ Vector3d area_irradiance(const AreaLight& light, const Vector3d& p, const Vector
   Vector3d clipped[4];
   const int count = clip_to_hemisphere(q, n, clipped);
   if (count < 3) return Vector3d::Zero();
+  Vector3d unit[4];  // each corner's direction, normalised once for both of its edges
+  for (int i = 0; i < count; ++i) unit[i] = clipped[i].normalized();
   double sum = 0.0;
   for (int i = 0; i < count; ++i) {
-    const Vector3d a = clipped[i].normalized();
-    const Vector3d b = clipped[(i + 1) % count].normalized();
+    const Vector3d& a = unit[i];
+    const Vector3d& b = unit[(i + 1) % count];
     const Vector3d c = a.cross(b);
     const double sine = c.norm();
     if (sine > 0.0) sum += std::atan2(sine, a.dot(b)) * n.dot(c) / sine;
   }
   return light.radiance * (0.5 * std::abs(sum));
-}
-
-Vector3d area_light_point(const AreaLight& light, const Eigen::Vector2d& u) {
-  const Eigen::Vector2d b = uniform_triangle(u);
-  return (1 - b.x() - b.y()) * light.p0 + b.x() * light.p1 + b.y() * light.p2;
 }
 
 AreaSample sample_area_light(const AreaLight& light, const Eigen::Vector2d& u, const Vector3d& p,
@@ -121,15 +118,6 @@ AreaSample sample_area_light(const AreaLight& light, const Eigen::Vector2d& u, c
   s.direction = w / s.distance;
   s.estimate = light.radiance * area_sample_weight(light, w, n);
   return s;
-}
-
-int AreaLightPicker::pick(double& u, double& probability) const {
-  const auto it = std::upper_bound(cdf.begin(), cdf.end(), u);
-  const std::size_t k = std::min(std::size_t(it - cdf.begin()), cdf.size() - 1);
-  const double low = k == 0 ? 0.0 : cdf[k - 1];
-  probability = cdf[k] - low;
-  u = std::clamp((u - low) / probability, 0.0, std::nextafter(1.0, 0.0));
-  return lights[k];
 }
 
 AreaLightPicker make_picker(const LightSet& lights, const std::vector<int>& subset) {

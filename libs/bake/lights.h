@@ -7,12 +7,15 @@
 // gives E = ∫ L cosθ cosθ' / r² dA, emitting from its front face.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "bake/geometry.h"
+#include "bake/sampling.h"
 #include "scene/scene.h"
 
 namespace lm::bake {
@@ -68,8 +71,12 @@ struct AreaSample {
   Vector3d estimate{0, 0, 0};     ///< L cosθ cosθ' / r² / pdf(area): lux, unshadowed
 };
 
-/// The point of `light` (metres) at uniform sample `u` ∈ [0, 1)² of its area.
-Vector3d area_light_point(const AreaLight& light, const Eigen::Vector2d& u);
+/// The point of `light` (metres) at uniform sample `u` ∈ [0, 1)² of its area
+/// (inline: the baker takes one per shadow sample).
+inline Vector3d area_light_point(const AreaLight& light, const Eigen::Vector2d& u) {
+  const Eigen::Vector2d b = uniform_triangle(u);
+  return (1 - b.x() - b.y()) * light.p0 + b.x() * light.p1 + b.y() * light.p2;
+}
 
 /// cosθ·cosθ′·A / r² for the light point at offset `w` = point − p from a
 /// receiver at p with unit normal `n`: the area-sampling estimate per unit
@@ -93,7 +100,15 @@ struct AreaLightPicker {
   bool empty() const { return lights.empty(); }
   /// Picks by `u` in [0, 1): returns the LightSet index, its probability,
   /// and rescales `u` to [0, 1) for reuse (stratification carries over).
-  int pick(double& u, double& probability) const;
+  /// Inline: the baker picks once per shadow sample.
+  int pick(double& u, double& probability) const {
+    const auto it = std::upper_bound(cdf.begin(), cdf.end(), u);
+    const std::size_t k = std::min(std::size_t(it - cdf.begin()), cdf.size() - 1);
+    const double low = k == 0 ? 0.0 : cdf[k - 1];
+    probability = cdf[k] - low;
+    u = std::clamp((u - low) / probability, 0.0, std::nextafter(1.0, 0.0));
+    return lights[k];
+  }
 };
 
 AreaLightPicker make_picker(const LightSet& lights, const std::vector<int>& subset);

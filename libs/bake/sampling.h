@@ -32,9 +32,21 @@ inline std::uint32_t sobol2_bits(std::uint32_t i) {
   return result;
 }
 
+/// The unshifted bits of sample `i` of the (0,2) sequence, for loops that
+/// shift the same samples for many points (computed once, not per point).
+struct Bits02 {
+  std::uint32_t x = 0, y = 0;
+};
+inline Bits02 bits_02(std::uint32_t i) { return {van_der_corput_bits(i), sobol2_bits(i)}; }
+
+/// The sample of bits `b`, digitally shifted by (`shift_x`, `shift_y`); in [0, 1)².
+inline Eigen::Vector2d shifted_02(Bits02 b, std::uint32_t shift_x, std::uint32_t shift_y) {
+  return {double(b.x ^ shift_x) * 0x1.0p-32, double(b.y ^ shift_y) * 0x1.0p-32};
+}
+
 /// Sample `i` of the (0,2) sequence, digitally shifted by (`shift_x`, `shift_y`); in [0, 1)².
 inline Eigen::Vector2d sample_02(std::uint32_t i, std::uint32_t shift_x, std::uint32_t shift_y) {
-  return {double(van_der_corput_bits(i) ^ shift_x) * 0x1.0p-32, double(sobol2_bits(i) ^ shift_y) * 0x1.0p-32};
+  return shifted_02(bits_02(i), shift_x, shift_y);
 }
 
 /// An orthonormal basis (t, b, n) around unit `n` (Duff et al. 2017, branchless).

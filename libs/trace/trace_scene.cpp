@@ -81,18 +81,6 @@ struct TraceScene::Impl {
   }
 };
 
-OcclusionRay occlusion_ray(const Vector3d& origin, const Vector3d& direction, double tfar) {
-  OcclusionRay r;
-  r.org_x = float(origin.x());
-  r.org_y = float(origin.y());
-  r.org_z = float(origin.z());
-  r.dir_x = float(direction.x());
-  r.dir_y = float(direction.y());
-  r.dir_z = float(direction.z());
-  r.tfar = std::isinf(tfar) ? std::numeric_limits<float>::infinity() : float(tfar);
-  return r;
-}
-
 TraceScene::TraceScene(const Positions& V, const Triangles& F) : impl_(std::make_unique<Impl>()) {
   if (F.size() > 0 && (F.minCoeff() < 0 || F.maxCoeff() >= V.rows())) {
     throw Error("embree", "triangle index out of range");

@@ -6,6 +6,7 @@
 // and a 10 km scene both trace without acne or leaks.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <memory>
@@ -48,8 +49,19 @@ struct alignas(16) OcclusionRay {
 inline bool is_blocked(const OcclusionRay& ray) { return ray.tfar < 0.0f; }
 
 /// An occlusion ray from `origin` along `direction` over [0, tfar]; tfar counts in lengths of
-/// `direction`, which need not be a unit vector (Embree scales t with it).
-OcclusionRay occlusion_ray(const Vector3d& origin, const Vector3d& direction, double tfar);
+/// `direction`, which need not be a unit vector (Embree scales t with it). Inline: the baker
+/// builds one per shadow sample.
+inline OcclusionRay occlusion_ray(const Vector3d& origin, const Vector3d& direction, double tfar) {
+  OcclusionRay r;
+  r.org_x = float(origin.x());
+  r.org_y = float(origin.y());
+  r.org_z = float(origin.z());
+  r.dir_x = float(direction.x());
+  r.dir_y = float(direction.y());
+  r.dir_z = float(direction.z());
+  r.tfar = std::isinf(tfar) ? std::numeric_limits<float>::infinity() : float(tfar);
+  return r;
+}
 
 /// A closest-hit ray laid out exactly as Embree's RTCRayHit, so that streams
 /// of them go to rtcIntersect1M without copying or converting. After
