@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include <tbb/parallel_for.h>
 
@@ -82,10 +83,10 @@ void visit_overlaps(const Geometry& g, int t, int width, int row_begin, int row_
   }
 }
 
+constexpr int kBandRows = TexelCover::kBandRows;
+
 // Receiver triangles by band of kBandRows texel rows whose rows they may
 // touch (the rows visit_overlaps would look at), in ascending order.
-constexpr int kBandRows = 16;
-
 std::vector<std::vector<int>> triangles_by_band(const Geometry& g, int height) {
   std::vector<std::vector<int>> bands(std::size_t((height + kBandRows - 1) / kBandRows));
   for (int t = 0; t < g.triangle_count(); ++t) {
@@ -99,15 +100,26 @@ std::vector<std::vector<int>> triangles_by_band(const Geometry& g, int height) {
   return bands;
 }
 
-// Runs visit(texel, t) over every overlap, bands of rows in parallel (each
-// band writes only its own texels) and, within a band, triangles in ascending order.
-template <typename Visit>
-void for_each_overlap(const Geometry& g, const std::vector<std::vector<int>>& bands, int width, int height,
-                      Visit visit) {
-  tbb::parallel_for(std::size_t(0), bands.size(), [&](std::size_t b) {
-    const int row_begin = int(b) * kBandRows, row_end = std::min(height, row_begin + kBandRows);
-    for (int t : bands[b]) visit_overlaps(g, t, width, row_begin, row_end, height, visit);
-  });
+// The cover of the band starting at `row_begin` from its candidate
+// triangles: the overlaps in visiting order (triangles ascending), then
+// sorted by texel with a counting sort, which keeps each texel's list ascending.
+TexelCover::Band rasterize_band(const Geometry& g, const std::vector<int>& candidates, int width, int height,
+                                int row_begin) {
+  const int row_end = std::min(height, row_begin + kBandRows);
+  const int first_texel = row_begin * width;
+  std::vector<std::pair<int, int>> overlaps;  // (texel of the band, triangle)
+  for (int t : candidates) {
+    visit_overlaps(g, t, width, row_begin, row_end, height,
+                   [&](int texel, int tri) { overlaps.emplace_back(texel - first_texel, tri); });
+  }
+  TexelCover::Band band;
+  band.offsets.assign(std::size_t((row_end - row_begin) * width) + 1, 0);
+  for (const auto& [texel, tri] : overlaps) ++band.offsets[std::size_t(texel) + 1];
+  std::partial_sum(band.offsets.begin(), band.offsets.end(), band.offsets.begin());
+  band.triangles.resize(overlaps.size());
+  std::vector<int> next(band.offsets.begin(), band.offsets.end() - 1);
+  for (const auto& [texel, tri] : overlaps) band.triangles[std::size_t(next[std::size_t(texel)]++)] = tri;
+  return band;
 }
 
 // Barycentrics (b1, b2) of the point of triangle t nearest to `q` in UV
@@ -149,14 +161,11 @@ TexelCover rasterize(const Geometry& geometry, int width, int height) {
   TexelCover cover;
   cover.width = width;
   cover.height = height;
-  cover.offsets.assign(std::size_t(width) * std::size_t(height) + 1, 0);
-  const std::vector<std::vector<int>> bands = triangles_by_band(geometry, height);
-  for_each_overlap(geometry, bands, width, height, [&](int texel, int) { ++cover.offsets[std::size_t(texel) + 1]; });
-  for (std::size_t i = 1; i < cover.offsets.size(); ++i) cover.offsets[i] += cover.offsets[i - 1];
-  cover.triangles.resize(std::size_t(cover.offsets.back()));
-  std::vector<int> next(cover.offsets.begin(), cover.offsets.end() - 1);
-  for_each_overlap(geometry, bands, width, height,
-                   [&](int texel, int t) { cover.triangles[std::size_t(next[std::size_t(texel)]++)] = t; });
+  const std::vector<std::vector<int>> candidates = triangles_by_band(geometry, height);
+  cover.bands.resize(candidates.size());
+  tbb::parallel_for(std::size_t(0), candidates.size(), [&](std::size_t b) {
+    cover.bands[b] = rasterize_band(geometry, candidates[b], width, height, int(b) * kBandRows);
+  });
   return cover;
 }
 
@@ -164,8 +173,9 @@ SurfacePoint surface_point(const Geometry& geometry, const TexelCover& cover, in
   SurfacePoint sp;
   double best = std::numeric_limits<double>::infinity();
   Vector2d best_bary(0, 0);
-  for (int k = cover.offsets[std::size_t(texel)]; k < cover.offsets[std::size_t(texel) + 1]; ++k) {
-    const int t = cover.triangles[std::size_t(k)];
+  const auto [first, last] = cover.triangles_of(texel);
+  for (const int* it = first; it != last; ++it) {
+    const int t = *it;
     Vector2d bary;
     const double dist2 = nearest_barycentrics(geometry, t, uv, bary);
     if (dist2 < best) {

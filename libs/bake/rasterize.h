@@ -7,6 +7,7 @@
 // surface or on another chart.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,15 +16,33 @@
 
 namespace lm::bake {
 
-/// For each texel, the receiver triangles whose UV footprint overlaps it
-/// (compressed rows: texel i owns triangles[offsets[i] .. offsets[i+1])).
+/// For each texel, the receiver triangles whose UV footprint overlaps it,
+/// ascending. Kept in bands of kBandRows texel rows, each built by its own
+/// task into its own arrays: their first touch (page faults, a few ms per MiB
+/// on this suite's VMs) is then spread over the threads instead of being a
+/// serial phase of the bake.
 struct TexelCover {
+  static constexpr int kBandRows = 16;
+  /// Compressed rows: texel i of the band owns triangles[offsets[i] .. offsets[i+1]).
+  struct Band {
+    std::vector<int> offsets;    ///< the band's texels + 1
+    std::vector<int> triangles;  ///< ascending within a texel
+  };
   int width = 0;
   int height = 0;
-  std::vector<int> offsets;    ///< width·height + 1
-  std::vector<int> triangles;  ///< ascending within a texel
+  std::vector<Band> bands;  ///< band b holds rows [b·kBandRows, (b+1)·kBandRows)
 
-  bool is_covered(int texel) const { return offsets[std::size_t(texel) + 1] > offsets[std::size_t(texel)]; }
+  /// The triangles overlapping `texel`, as the range [first, last).
+  std::pair<const int*, const int*> triangles_of(int texel) const {
+    const int band = texel / width / kBandRows;
+    const auto local = std::size_t(texel - band * kBandRows * width);
+    const Band& b = bands[std::size_t(band)];
+    return {b.triangles.data() + b.offsets[local], b.triangles.data() + b.offsets[local + 1]};
+  }
+  bool is_covered(int texel) const {
+    const auto range = triangles_of(texel);
+    return range.first != range.second;
+  }
   int texel_count() const { return width * height; }
 };
 
