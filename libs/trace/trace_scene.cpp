@@ -54,16 +54,6 @@ RTCRay to_rtc(const Ray& ray) {
   return r;
 }
 
-// The logged form of a traced ray (RayLog keeps one type of closest-hit ray).
-Ray ray_of(const OcclusionRay& r) {
-  Ray ray;
-  ray.origin = Vector3d(r.org_x, r.org_y, r.org_z);
-  ray.direction = Vector3d(r.dir_x, r.dir_y, r.dir_z);
-  ray.tnear = r.tnear;
-  ray.tfar = r.tfar;
-  return ray;
-}
-
 }  // namespace
 
 struct TraceScene::Impl {
@@ -124,7 +114,10 @@ TraceScene::~TraceScene() = default;
 Hit TraceScene::intersect(const Ray& ray) const {
   if (log_) {
     std::lock_guard<std::mutex> lock(log_->mutex);
-    log_->closest.push_back(ray);
+    HitRay logged;
+    logged.ray = occlusion_ray(ray.origin, ray.direction, ray.tfar);
+    logged.ray.tnear = float(ray.tnear);
+    log_->closest.push_back(logged);
   }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -147,7 +140,7 @@ void TraceScene::intersect(HitRay* rays, std::size_t count) const {
   if (count == 0) return;
   if (log_) {
     std::lock_guard<std::mutex> lock(log_->mutex);
-    for (std::size_t i = 0; i < count; ++i) log_->closest.push_back(ray_of(rays[i].ray));
+    log_->closest.insert(log_->closest.end(), rays, rays + count);
   }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);

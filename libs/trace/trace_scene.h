@@ -76,12 +76,13 @@ struct alignas(16) HitRay {
 
 inline bool is_hit(const HitRay& r) { return r.geometry != HitRay::kNoHit; }
 
-/// Every ray a scene traced, for replaying them in a bare Embree loop
-/// (scripts/bench/bake). Filled under a lock: for benchmarks, not for bakes.
+/// Every ray a scene traced, in Embree's layouts and as traced (before the
+/// hits mark them), for replaying them in a bare Embree loop that converts
+/// nothing (scripts/bench/bake). Filled under a lock: for benchmarks, not for bakes.
 struct RayLog {
   std::mutex mutex;
-  std::vector<Ray> closest;
-  std::vector<OcclusionRay> occlusion;  ///< as traced (before the hit marks them)
+  std::vector<HitRay> closest;
+  std::vector<OcclusionRay> occlusion;
 };
 
 /// World-space triangles in one Embree scene. Not copyable; thread-safe for

@@ -2,9 +2,10 @@
 // (hard shadows) or an emissive quad (soft shadows):
 //   BM_Bake/<scene>/<resolution>/<threads>   bake() time, rays, rays/s
 //   BM_Bare/<scene>/<resolution>/<threads>/<mode>
-//       the rays the same bake traced (logged once), replayed by a bare
-//       Embree loop: mode 0 = rtcIntersect1/rtcOccluded1, 1 = rtcOccluded1M
-//       streams of 64 (as the baker batches them)
+//       the rays the same bake traced (logged once, in Embree's layouts),
+//       replayed by a bare Embree loop: mode 0 = rtcOccluded1 per shadow ray,
+//       1 = rtcOccluded1M coherent streams of 64 (as the baker batches them);
+//       closest hits (validity rays) by rtcIntersect1 in both
 //   BM_EarlyExit/<on>   soft shadows at 256²: time, and the RMS error
 //       against a 1024-sample bake without early exit.
 // run_bench.py runs it and writes the tables of docs/bake.md.
@@ -144,6 +145,15 @@ const lm::trace::RayLog& logged_rays(bool soft, int resolution) {
   return *entry;
 }
 
+// Traces copies of log rays [begin, end) (the log keeps them as traced), so
+// that every pass sees the same rays.
+template <typename RayT, typename Trace>
+void trace_copies(const std::vector<RayT>& log, std::size_t begin, std::size_t end, Trace trace) {
+  std::vector<RayT> copies(log.begin() + long(begin), log.begin() + long(end));
+  trace(copies);
+  benchmark::DoNotOptimize(copies.data());
+}
+
 void BM_Bare(benchmark::State& state) {
   const bool soft = state.range(0) != 0;
   const int resolution = int(state.range(1));
@@ -152,44 +162,32 @@ void BM_Bare(benchmark::State& state) {
   const BareScene bare(prepared(soft).geometry);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(2)));
   constexpr std::size_t kChunk = 4096;
+  auto occlude = [&](std::vector<lm::trace::OcclusionRay>& rays) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    if (stream) {
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      for (std::size_t i = 0; i < rays.size(); i += 64) {
+        rtcOccluded1M(bare.scene, &context, reinterpret_cast<RTCRay*>(rays.data() + i),
+                      unsigned(std::min<std::size_t>(64, rays.size() - i)), sizeof(RTCRay));
+      }
+    } else {
+      for (auto& ray : rays) rtcOccluded1(bare.scene, &context, reinterpret_cast<RTCRay*>(&ray));
+    }
+  };
+  // Closest hits one by one in both modes: for these incoherent rays
+  // rtcIntersect1 was ~10 % faster than rtcIntersect1M streams of 16.
+  auto intersect = [&](std::vector<lm::trace::HitRay>& rays) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    for (auto& ray : rays) rtcIntersect1(bare.scene, &context, reinterpret_cast<RTCRayHit*>(&ray));
+  };
   std::uint64_t rays = 0;
   for (auto _ : state) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, log.occlusion.size(), kChunk), [&](const auto& r) {
-      std::vector<lm::trace::OcclusionRay> rays_copy(log.occlusion.begin() + long(r.begin()),
-                                                     log.occlusion.begin() + long(r.end()));
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      if (stream) {
-        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        for (std::size_t i = 0; i < rays_copy.size(); i += 64) {
-          rtcOccluded1M(bare.scene, &context, reinterpret_cast<RTCRay*>(rays_copy.data() + i),
-                        unsigned(std::min<std::size_t>(64, rays_copy.size() - i)), sizeof(RTCRay));
-        }
-      } else {
-        for (auto& ray : rays_copy) rtcOccluded1(bare.scene, &context, reinterpret_cast<RTCRay*>(&ray));
-      }
-      benchmark::DoNotOptimize(rays_copy.data());
-    });
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, log.closest.size(), kChunk), [&](const auto& r) {
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        const lm::trace::Ray& ray = log.closest[i];
-        RTCRayHit hit{};
-        hit.ray.org_x = float(ray.origin.x());
-        hit.ray.org_y = float(ray.origin.y());
-        hit.ray.org_z = float(ray.origin.z());
-        hit.ray.dir_x = float(ray.direction.x());
-        hit.ray.dir_y = float(ray.direction.y());
-        hit.ray.dir_z = float(ray.direction.z());
-        hit.ray.tnear = float(ray.tnear);
-        hit.ray.tfar = std::isinf(ray.tfar) ? INFINITY : float(ray.tfar);
-        hit.ray.mask = ~0u;
-        hit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(bare.scene, &context, &hit);
-        benchmark::DoNotOptimize(hit.hit.primID);
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, log.occlusion.size(), kChunk),
+                      [&](const auto& r) { trace_copies(log.occlusion, r.begin(), r.end(), occlude); });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, log.closest.size(), kChunk),
+                      [&](const auto& r) { trace_copies(log.closest, r.begin(), r.end(), intersect); });
     rays += log.occlusion.size() + log.closest.size();
   }
   state.counters["rays"] = double(log.occlusion.size() + log.closest.size());
