@@ -76,22 +76,28 @@ void add_punctual(const LightSet& lights, const TraceScene& scene, const std::ve
   }
 }
 
-// Per-point state of the visibility estimate for area lights.
+// Per-point state of the visibility estimate for area lights. The sums of
+// the ratio estimator are kept only for penumbra points: where every sample
+// got through (or none did) the ratio is 1 (or 0) whatever f is.
 struct Visibility {
   Vector3d sum_f{0, 0, 0}, sum_fv{0, 0, 0};
   int visible = 0, blocked = 0;
   std::uint32_t shift_x = 0, shift_y = 0;
+  bool is_penumbra() const { return visible > 0 && blocked > 0; }
 };
 
 // The shadow rays of one pass over area-light samples and, per ray, its
-// point (index into the batch) and unshadowed estimate f; also the pass's
-// (0,2)-sequence bits, which every point shifts by its own amount. Kept per
-// thread and only ever grown, so that passes allocate nothing once warm.
+// point (index into the batch), light, offset w to the light point and pick
+// probability, to weigh it afterwards if the point lies in a penumbra; also
+// the pass's (0,2)-sequence bits, which every point shifts by its own
+// amount. Kept per thread and only ever grown, so that passes allocate
+// nothing once warm.
 struct AreaPass {
   std::vector<Bits02> sequence;
   std::vector<OcclusionRay> rays;
-  std::vector<std::uint32_t> owner;
-  std::vector<Vector3d> f;
+  std::vector<std::uint32_t> owner, light;
+  std::vector<Vector3d> w;
+  std::vector<double> probability;
   std::size_t count = 0;  ///< rays of this pass
 
   void start(int first, int last, std::size_t points) {
@@ -101,11 +107,62 @@ struct AreaPass {
     if (rays.size() < most) {
       rays.resize(most);
       owner.resize(most);
-      f.resize(most);
+      light.resize(most);
+      w.resize(most);
+      probability.resize(most);
     }
     count = 0;
   }
 };
+
+// Builds the shadow rays of samples [first, last) of the points `which`:
+// one per sample whose light point and receiver face each other.
+void build_area_rays(const LightSet& lights, const AreaLightPicker& picker, double eps,
+                     const std::vector<SurfacePoint>& points, const std::vector<std::size_t>& which,
+                     const std::vector<Visibility>& vis, std::size_t begin, AreaPass& pass) {
+  for (std::size_t i : which) {
+    const Visibility& v = vis[i - begin];
+    const SurfacePoint& point = points[i];
+    for (const Bits02& bits : pass.sequence) {
+      Eigen::Vector2d u = shifted_02(bits, v.shift_x, v.shift_y);
+      double probability = 1.0;
+      const int index = picker.pick(u.x(), probability);
+      const AreaLight& light = lights.area[std::size_t(index)];
+      const Vector3d w = area_light_point(light, u) - point.p;
+      if (!faces(light, w, point.n)) continue;
+      pass.rays[pass.count] = area_shadow_ray(point, w, light.normal, eps);
+      pass.owner[pass.count] = std::uint32_t(i - begin);
+      pass.light[pass.count] = std::uint32_t(index);
+      pass.w[pass.count] = w;
+      pass.probability[pass.count] = probability;
+      ++pass.count;
+    }
+  }
+}
+
+// Counts the pass's visible and blocked rays per point, then adds the
+// unshadowed estimates f = L·weight / probability of the penumbra points'
+// rays to their sums, in sample order.
+void tally_area_rays(const LightSet& lights, const std::vector<SurfacePoint>& points, std::size_t begin,
+                     const AreaPass& pass, std::vector<Visibility>& vis) {
+  for (std::size_t k = 0; k < pass.count; ++k) {
+    Visibility& v = vis[pass.owner[k]];
+    if (lm::trace::is_blocked(pass.rays[k])) {
+      ++v.blocked;
+    } else {
+      ++v.visible;
+    }
+  }
+  for (std::size_t k = 0; k < pass.count; ++k) {
+    Visibility& v = vis[pass.owner[k]];
+    if (!v.is_penumbra()) continue;
+    const AreaLight& light = lights.area[pass.light[k]];
+    const double weight = area_sample_weight(light, pass.w[k], points[begin + pass.owner[k]].n);
+    const Vector3d f = light.radiance * (weight / pass.probability[k]);
+    v.sum_f += f;
+    if (!lm::trace::is_blocked(pass.rays[k])) v.sum_fv += f;
+  }
+}
 
 void trace_area_samples(const LightSet& lights, const AreaLightPicker& picker, const TraceScene& scene,
                         const std::vector<SurfacePoint>& points, const std::vector<std::size_t>& which,
@@ -113,36 +170,10 @@ void trace_area_samples(const LightSet& lights, const AreaLightPicker& picker, c
                         DirectStats& stats) {
   thread_local AreaPass pass;
   pass.start(first, last, which.size());
-  const double eps = scene.ray_offset();
-  for (std::size_t i : which) {
-    Visibility& v = vis[i - begin];
-    const SurfacePoint& point = points[i];
-    for (const Bits02& bits : pass.sequence) {
-      Eigen::Vector2d u = shifted_02(bits, v.shift_x, v.shift_y);
-      double probability = 1.0;
-      const AreaLight& light = lights.area[std::size_t(picker.pick(u.x(), probability))];
-      const Vector3d w = area_light_point(light, u) - point.p;
-      const double weight = area_sample_weight(light, w, point.n);
-      if (!(weight > 0.0)) continue;
-      const Vector3d f = light.radiance * (weight / probability);
-      v.sum_f += f;
-      pass.rays[pass.count] = area_shadow_ray(point, w, light.normal, eps);
-      pass.owner[pass.count] = std::uint32_t(i - begin);
-      pass.f[pass.count] = f;
-      ++pass.count;
-    }
-  }
+  build_area_rays(lights, picker, scene.ray_offset(), points, which, vis, begin, pass);
   scene.occluded(pass.rays.data(), pass.count, true);
   stats.rays += pass.count;
-  for (std::size_t k = 0; k < pass.count; ++k) {
-    Visibility& v = vis[pass.owner[k]];
-    if (lm::trace::is_blocked(pass.rays[k])) {
-      ++v.blocked;
-    } else {
-      ++v.visible;
-      v.sum_fv += pass.f[k];
-    }
-  }
+  tally_area_rays(lights, points, begin, pass, vis);
 }
 
 // Whether a point can take area light at all (some sample of it has weight),
@@ -213,6 +244,10 @@ void add_area(const LightSet& lights, const TraceScene& scene, const std::vector
     const Visibility& v = vis[i - begin];
     if (v.visible == 0) continue;
     const Vector3d unshadowed = unshadowed_area_irradiance(lights, reaching, points[i]);
+    if (!v.is_penumbra()) {
+      E[i] += unshadowed;  // every sample got through
+      continue;
+    }
     for (int c = 0; c < 3; ++c) {
       if (v.sum_f[c] > 0.0) E[i][c] += unshadowed[c] * (v.sum_fv[c] / v.sum_f[c]);
     }

@@ -78,13 +78,21 @@ inline Vector3d area_light_point(const AreaLight& light, const Eigen::Vector2d& 
   return (1 - b.x() - b.y()) * light.p0 + b.x() * light.p1 + b.y() * light.p2;
 }
 
+/// Whether the light point at offset `w` = point − p and a receiver at p
+/// with unit normal `n` face each other: the point above p's horizon, p in
+/// front of the light. Exactly where area_sample_weight() is positive
+/// (short of an underflow), and without its division.
+inline bool faces(const AreaLight& light, const Vector3d& w, const Vector3d& n) {
+  return n.dot(w) > 0.0 && -light.normal.dot(w) > 0.0;
+}
+
 /// cosθ·cosθ′·A / r² for the light point at offset `w` = point − p from a
 /// receiver at p with unit normal `n`: the area-sampling estimate per unit
 /// radiance. No square root (the baker evaluates it once per shadow ray);
 /// 0 when the point is behind p's horizon or p is behind the light.
 inline double area_sample_weight(const AreaLight& light, const Vector3d& w, const Vector3d& n) {
+  if (!faces(light, w, n)) return 0.0;
   const double cos_receiver = n.dot(w), cos_emitter = -light.normal.dot(w);
-  if (!(cos_receiver > 0.0 && cos_emitter > 0.0)) return 0.0;
   const double r2 = w.squaredNorm();
   return cos_receiver * cos_emitter * light.area / (r2 * r2);
 }
