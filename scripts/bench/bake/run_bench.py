@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
 """Runs bench_bake once and writes its tables into docs/bake.md.
 
-Usage: scripts/bench/bake/run_bench.py BUILD_DIR [--out docs/bake.md]
+Usage: scripts/bench/bake/run_bench.py BUILD_DIR [--out docs/bake.md] [--repetitions N]
 
 All ratios come from one run (the machine is shared and noisy): the baker's
 rays/s over the bare Embree loop's rays/s on the same logged rays, the
 2-thread over the 1-thread bake time, and the early exit's time and error.
+Every case runs N times in random order (baker and bare loop interleaved)
+and the tables take the medians.
 """
 import argparse
 import json
+import os
 import pathlib
 import subprocess
 import sys
@@ -17,17 +20,24 @@ BEGIN = "<!-- bench:begin -->"
 END = "<!-- bench:end -->"
 
 
-def run(build):
+def run(build, repetitions):
     exe = pathlib.Path(build) / "bin" / "bench_bake"
-    out = subprocess.run([str(exe), "--benchmark_format=json"], check=True, capture_output=True, text=True)
+    out = subprocess.run([str(exe), "--benchmark_format=json", f"--benchmark_repetitions={repetitions}",
+                          "--benchmark_enable_random_interleaving=true"],
+                         check=True, capture_output=True, text=True)
     return json.loads(out.stdout)
 
 
 def parse(data):
+    """The median row of each case (the only row of a single-repetition case)."""
     rows = {}
     for b in data["benchmarks"]:
-        parts = b["name"].split("/")
-        rows[tuple(p for p in parts if ":" not in p and p not in ("real_time", "process_time"))] = b
+        if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+            continue
+        parts = b["run_name"].split("/") if "run_name" in b else b["name"].split("/")
+        key = tuple(p for p in parts if ":" not in p and p not in ("real_time", "process_time"))
+        if b.get("run_type") == "aggregate" or key not in rows:
+            rows[key] = b
     return rows
 
 
@@ -73,7 +83,8 @@ def tables(data):
                          f"{b['rms_error_of_peak']:.2e} |")
     ctx = data.get("context", {})
     lines += ["", f"Machine: {ctx.get('num_cpus', '?')} CPUs at {ctx.get('mhz_per_cpu', '?')} MHz, "
-                  f"load average {ctx.get('load_avg', '?')} (shared with other jobs), {ctx.get('date', '')}."]
+                  f"load average {ctx.get('load_avg', '?')} at the start and {data.get('load_at_end', '?')} "
+                  f"at the end (shared with other jobs), {ctx.get('date', '')}."]
     return "\n".join(lines)
 
 
@@ -82,8 +93,13 @@ def main():
     parser.add_argument("build")
     parser.add_argument("--out", default=str(pathlib.Path(__file__).resolve().parents[3] / "docs" / "bake.md"))
     parser.add_argument("--json", help="use this bench_bake JSON output instead of running it")
+    parser.add_argument("--repetitions", type=int, default=5)
     args = parser.parse_args()
-    data = json.load(open(args.json)) if args.json else run(args.build)
+    if args.json:
+        data = json.load(open(args.json))
+    else:
+        data = run(args.build, args.repetitions)
+        data["load_at_end"] = [round(x, 2) for x in os.getloadavg()]
     text = tables(data)
     out = pathlib.Path(args.out)
     doc = out.read_text() if out.exists() else f"{BEGIN}\n{END}\n"
