@@ -136,6 +136,29 @@ TEST(Direct, SquareAreaLightMatchesTheClosedForm) {
   EXPECT_EQ(r.stats.penumbra_points, 0u);  // nothing blocks: every texel exits after its first samples
 }
 
+// A red and a blue emitter side by side, nothing in the way, one sample per
+// point: the sample picks one of the four emitter triangles, yet a point that
+// every sample sees gets the exact irradiance of both colours (the ratio
+// estimator's visibility is 1 whatever the picked light emits).
+TEST(Direct, UnblockedPointsGetEveryEmitterColourExactlyFromOneSample) {
+  lm::scene::Scene scene = plane_scene();
+  test::add_quad(scene, -0.5, 0.0, -0.5, 0.5, 1.0, test::add_material(scene, Vector3d::Zero(), Vector3d(5, 0, 0)), true);
+  test::add_quad(scene, 0.0, 0.5, -0.5, 0.5, 1.0, test::add_material(scene, Vector3d::Zero(), Vector3d(0, 0, 5)), true);
+  BakeOptions options;
+  options.samples = 1;
+  const BakeResult r = bake_scene(scene, options);
+  for (int y = 0; y < kRes; ++y) {
+    for (int x = 0; x < kRes; ++x) {
+      const double px = texel_world(x, kRes, kSize), py = texel_world(y, kRes, kSize);
+      const double red = test::rectangle_irradiance(5, -0.5, 0.0, -0.5, 0.5, 1.0, px, py);
+      const double blue = test::rectangle_irradiance(5, 0.0, 0.5, -0.5, 0.5, 1.0, px, py);
+      EXPECT_NEAR(r.lightmap.at(0, x, y) / red, 1.0, 1e-5) << x << "," << y;
+      EXPECT_EQ(r.lightmap.at(1, x, y), 0.0f) << x << "," << y;
+      EXPECT_NEAR(r.lightmap.at(2, x, y) / blue, 1.0, 1e-5) << x << "," << y;
+    }
+  }
+}
+
 // A point light at height 4 and a blocker x < 0.3 at height 2 (facing the
 // floor): the shadow edge falls at x = 0.6. Every texel is lit or dark by
 // where its centre lies, so the edge is placed to within half a texel.
