@@ -7,12 +7,15 @@
 // gives E = ∫ L cosθ cosθ' / r² dA, emitting from its front face.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "bake/geometry.h"
+#include "bake/sampling.h"
 #include "scene/scene.h"
 
 namespace lm::bake {
@@ -68,16 +71,28 @@ struct AreaSample {
   Vector3d estimate{0, 0, 0};     ///< L cosθ cosθ' / r² / pdf(area): lux, unshadowed
 };
 
-/// The point of `light` (metres) at uniform sample `u` ∈ [0, 1)² of its area.
-Vector3d area_light_point(const AreaLight& light, const Eigen::Vector2d& u);
+/// The point of `light` (metres) at uniform sample `u` ∈ [0, 1)² of its area
+/// (inline: the baker takes one per shadow sample).
+inline Vector3d area_light_point(const AreaLight& light, const Eigen::Vector2d& u) {
+  const Eigen::Vector2d b = uniform_triangle(u);
+  return (1 - b.x() - b.y()) * light.p0 + b.x() * light.p1 + b.y() * light.p2;
+}
+
+/// Whether the light point at offset `w` = point − p and a receiver at p
+/// with unit normal `n` face each other: the point above p's horizon, p in
+/// front of the light. Exactly where area_sample_weight() is positive
+/// (short of an underflow), and without its division.
+inline bool faces(const AreaLight& light, const Vector3d& w, const Vector3d& n) {
+  return n.dot(w) > 0.0 && -light.normal.dot(w) > 0.0;
+}
 
 /// cosθ·cosθ′·A / r² for the light point at offset `w` = point − p from a
 /// receiver at p with unit normal `n`: the area-sampling estimate per unit
 /// radiance. No square root (the baker evaluates it once per shadow ray);
 /// 0 when the point is behind p's horizon or p is behind the light.
 inline double area_sample_weight(const AreaLight& light, const Vector3d& w, const Vector3d& n) {
+  if (!faces(light, w, n)) return 0.0;
   const double cos_receiver = n.dot(w), cos_emitter = -light.normal.dot(w);
-  if (!(cos_receiver > 0.0 && cos_emitter > 0.0)) return 0.0;
   const double r2 = w.squaredNorm();
   return cos_receiver * cos_emitter * light.area / (r2 * r2);
 }
@@ -93,7 +108,15 @@ struct AreaLightPicker {
   bool empty() const { return lights.empty(); }
   /// Picks by `u` in [0, 1): returns the LightSet index, its probability,
   /// and rescales `u` to [0, 1) for reuse (stratification carries over).
-  int pick(double& u, double& probability) const;
+  /// Inline: the baker picks once per shadow sample.
+  int pick(double& u, double& probability) const {
+    const auto it = std::upper_bound(cdf.begin(), cdf.end(), u);
+    const std::size_t k = std::min(std::size_t(it - cdf.begin()), cdf.size() - 1);
+    const double low = k == 0 ? 0.0 : cdf[k - 1];
+    probability = cdf[k] - low;
+    u = std::clamp((u - low) / probability, 0.0, std::nextafter(1.0, 0.0));
+    return lights[k];
+  }
 };
 
 AreaLightPicker make_picker(const LightSet& lights, const std::vector<int>& subset);

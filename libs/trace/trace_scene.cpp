@@ -54,16 +54,6 @@ RTCRay to_rtc(const Ray& ray) {
   return r;
 }
 
-// The logged form of a traced ray (RayLog keeps one type of closest-hit ray).
-Ray ray_of(const OcclusionRay& r) {
-  Ray ray;
-  ray.origin = Vector3d(r.org_x, r.org_y, r.org_z);
-  ray.direction = Vector3d(r.dir_x, r.dir_y, r.dir_z);
-  ray.tnear = r.tnear;
-  ray.tfar = r.tfar;
-  return ray;
-}
-
 }  // namespace
 
 struct TraceScene::Impl {
@@ -80,18 +70,6 @@ struct TraceScene::Impl {
     if (device) rtcReleaseDevice(device);
   }
 };
-
-OcclusionRay occlusion_ray(const Vector3d& origin, const Vector3d& direction, double tfar) {
-  OcclusionRay r;
-  r.org_x = float(origin.x());
-  r.org_y = float(origin.y());
-  r.org_z = float(origin.z());
-  r.dir_x = float(direction.x());
-  r.dir_y = float(direction.y());
-  r.dir_z = float(direction.z());
-  r.tfar = std::isinf(tfar) ? std::numeric_limits<float>::infinity() : float(tfar);
-  return r;
-}
 
 TraceScene::TraceScene(const Positions& V, const Triangles& F) : impl_(std::make_unique<Impl>()) {
   if (F.size() > 0 && (F.minCoeff() < 0 || F.maxCoeff() >= V.rows())) {
@@ -136,7 +114,10 @@ TraceScene::~TraceScene() = default;
 Hit TraceScene::intersect(const Ray& ray) const {
   if (log_) {
     std::lock_guard<std::mutex> lock(log_->mutex);
-    log_->closest.push_back(ray);
+    HitRay logged;
+    logged.ray = occlusion_ray(ray.origin, ray.direction, ray.tfar);
+    logged.ray.tnear = float(ray.tnear);
+    log_->closest.push_back(logged);
   }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -159,7 +140,7 @@ void TraceScene::intersect(HitRay* rays, std::size_t count) const {
   if (count == 0) return;
   if (log_) {
     std::lock_guard<std::mutex> lock(log_->mutex);
-    for (std::size_t i = 0; i < count; ++i) log_->closest.push_back(ray_of(rays[i].ray));
+    log_->closest.insert(log_->closest.end(), rays, rays + count);
   }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
