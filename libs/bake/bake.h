@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "bake/direct.h"
 #include "bake/geometry.h"
 #include "bake/lights.h"
 #include "core/image.h"
@@ -29,7 +30,7 @@ struct BakeOptions {
   int bounces = 2;             ///< indirect bounces
   double ao_distance = 0.0;    ///< metres; 0 = the scene's bounding-box diagonal
   std::uint64_t seed = 0;
-  int early_exit_samples = 8;  ///< direct: first batch per point; 0 = no early exit
+  int early_exit_samples = kEarlyExitSamples;  ///< direct: first batch per point; 0 = no early exit
   int validity_rays = 16;      ///< back-face test rays per sample point; 0 = off
   int tile_size = 16;          ///< texels per tile side (a TBB work item)
 };

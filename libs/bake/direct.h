@@ -18,9 +18,15 @@
 
 namespace lm::bake {
 
+/// Area-light samples a point takes before it may stop early (all of them
+/// visible, or all blocked). 8 missed penumbrae with about a fifth of the
+/// light blocked: a bias more samples do not remove, which left soft_shadow's
+/// error at 1.35× Blender's; 32 gave the error of no early exit.
+inline constexpr int kEarlyExitSamples = 32;
+
 struct DirectOptions {
-  int samples = 64;            ///< area-light samples per point (at most)
-  int early_exit_samples = 8;  ///< first batch deciding the early exit; 0 = always take `samples`
+  int samples = 64;                            ///< area-light samples per point (at most)
+  int early_exit_samples = kEarlyExitSamples;  ///< first batch deciding the early exit; 0 = always take `samples`
 };
 
 struct DirectStats {
