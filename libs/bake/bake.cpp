@@ -71,7 +71,7 @@ bool texel_points(const BakeScene& scene, const TexelCover& cover, const BakeOpt
   bool any = false;
   auto try_point = [&](const Eigen::Vector2d& offset, std::uint64_t sub) {
     const Eigen::Vector2d uv((x + offset.x()) / cover.width, (y + offset.y()) / cover.height);
-    const SurfacePoint sp = surface_point(scene.geometry, cover, texel, uv);
+    const SurfacePoint sp = surface_point(scene.geometry, cover, texel, uv, scene.trace->ray_offset());
     const std::uint64_t key = std::uint64_t(texel) * kKeysPerTexel + sub;
     if (sp.triangle < 0 ||
         !is_valid_point(*scene.trace, scene.geometry, sp, validity, options.seed, key, stats.rays_validity)) {

@@ -1,5 +1,6 @@
 #include "bake/bake.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include <gtest/gtest.h>
@@ -86,6 +87,48 @@ TEST(Bake, CoverageMarksExactlyTheTexelsOfReceivers) {
   }
   EXPECT_EQ(r.stats.texels_covered, 128u);
   EXPECT_EQ(r.stats.rays_shadow, 0u);  // no lights: nothing traced for them
+}
+
+// A 1 m floor (z = 0, facing +z) and a 1 m wall (x = 0, facing +x) meeting
+// at the crease x = z = 0, lit by a point light in front of both. Each face
+// maps to a 0.4 × 0.9 UV rectangle whose crease edge lies 0.6 texel into
+// column 0 (floor) or column 8 (wall) of a 16² map, so those columns' centres
+// lie outside their chart, across the crease.
+constexpr double kCreaseUv = 0.6 / 16, kWallUv = 8.6 / 16, kCreaseCandela = 10;
+const Vector3d kCreaseLight(0.5, 0.5, 0.5);
+
+lm::scene::Scene crease_scene() {
+  lm::scene::Scene scene;
+  const int m = test::add_material(scene, Vector3d(0.5, 0.5, 0.5));
+  test::add_mesh(scene, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 2, 3}},
+                 {{kCreaseUv, kCreaseUv}, {kCreaseUv + 0.4, kCreaseUv}, {kCreaseUv + 0.4, kCreaseUv + 0.9},
+                  {kCreaseUv, kCreaseUv + 0.9}}, m);
+  test::add_mesh(scene, {{0, 0, 0}, {0, 1, 0}, {0, 1, 1}, {0, 0, 1}}, {{0, 1, 2}, {0, 2, 3}},
+                 {{kWallUv, kCreaseUv}, {kWallUv, kCreaseUv + 0.9}, {kWallUv + 0.4, kCreaseUv + 0.9},
+                  {kWallUv + 0.4, kCreaseUv}}, m);
+  lm::scene::PunctualLight point;
+  point.position = kCreaseLight;
+  point.intensity = kCreaseCandela;
+  scene.lights.push_back(point);
+  return scene;
+}
+
+TEST(Bake, TexelCentreOutsideItsChartAtACreaseBakesTheLightThere) {
+  BakeOptions options;
+  options.resolution = 16;
+  const BakeResult r = bake(prepare(crease_scene(), "t"), options, "t");
+  for (int y = 1; y < 15; ++y) {
+    // Column 0's centre maps to x = −0.1/16/0.4 m on the floor's plane, column 8's to z < 0 on
+    // the wall's: the nearest chart point is on the crease, (0, y_w, 0), where E = I·0.5/d³.
+    const double yw = std::clamp(((y + 0.5) / 16 - kCreaseUv) / 0.9, 0.0, 1.0);
+    const double d = (kCreaseLight - Vector3d(0, yw, 0)).norm();
+    const double expected = kCreaseCandela * 0.5 / (d * d * d);
+    for (int x : {0, 8}) {
+      ASSERT_EQ(r.lightmap.at(3, x, y), 1.0f) << x << "," << y;
+      // The sample point sits a ray offset (~2e-5 m) inside the chart: E changes by far less than 0.1 %.
+      EXPECT_NEAR(r.lightmap.at(0, x, y), expected, 1e-3 * expected) << x << "," << y;
+    }
+  }
 }
 
 TEST(Bake, OptionsOutOfRangeThrowOneLineErrors) {

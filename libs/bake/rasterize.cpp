@@ -143,6 +143,14 @@ double nearest_barycentrics(const Geometry& g, int t, const Vector2d& q, Vector2
   return best;
 }
 
+// Barycentrics (b1, b2) of triangle t moved `inset` metres from `bary` towards the centroid, at most a third of the way.
+Vector2d inset_barycentrics(const Geometry& g, int t, const Vector2d& bary, double inset) {
+  const Vector2d centroid(1.0 / 3, 1.0 / 3);
+  const double distance = (g.point(t, centroid.x(), centroid.y()) - g.point(t, bary.x(), bary.y())).norm();
+  const double s = distance > 0 ? std::min(inset / distance, 1.0 / 3) : 0.0;
+  return bary + s * (centroid - bary);
+}
+
 }  // namespace
 
 TexelCover rasterize(const Geometry& geometry, int width, int height) {
@@ -160,7 +168,8 @@ TexelCover rasterize(const Geometry& geometry, int width, int height) {
   return cover;
 }
 
-SurfacePoint surface_point(const Geometry& geometry, const TexelCover& cover, int texel, const Vector2d& uv) {
+SurfacePoint surface_point(const Geometry& geometry, const TexelCover& cover, int texel, const Vector2d& uv,
+                           double inset) {
   SurfacePoint sp;
   double best = std::numeric_limits<double>::infinity();
   Vector2d best_bary(0, 0);
@@ -176,6 +185,7 @@ SurfacePoint surface_point(const Geometry& geometry, const TexelCover& cover, in
     }
   }
   if (sp.triangle < 0) return sp;
+  if (best > 0.0) best_bary = inset_barycentrics(geometry, sp.triangle, best_bary, inset);
   sp.p = geometry.point(sp.triangle, best_bary.x(), best_bary.y());
   sp.ng = geometry.face_normal[std::size_t(sp.triangle)];
   sp.n = geometry.normal(sp.triangle, best_bary.x(), best_bary.y());

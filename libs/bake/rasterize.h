@@ -3,8 +3,8 @@
 // (CONVENTIONS.md "Lightmap texels": texel (x, y) covers
 // u ∈ [x/W, (x+1)/W), v ∈ [y/H, (y+1)/H)). A UV position inside a texel
 // maps to a surface point: the triangle that contains it, else the nearest
-// point of the nearest triangle touching the texel — never a point off the
-// surface or on another chart.
+// point of the nearest triangle touching the texel, moved just inside it —
+// never a point off the surface, on its border or on another chart.
 #pragma once
 
 #include <vector>
@@ -38,8 +38,15 @@ struct SurfacePoint {
   Vector3d ng{0, 0, 1};  ///< unit geometric (face) normal
 };
 
-/// The surface point for UV position `uv` ∈ texel `texel` (which must be covered).
-SurfacePoint surface_point(const Geometry& geometry, const TexelCover& cover, int texel, const Eigen::Vector2d& uv);
+/// The surface point for UV position `uv` ∈ texel `texel` (which must be
+/// covered). When no triangle contains `uv`, the nearest point lies on a
+/// triangle's border, which at a crease is also on the face across it, so
+/// rays from there hit that face at t = 0 and the texel bakes black; that
+/// point is moved `inset` metres towards the triangle's centroid (at most a
+/// third of the way). The baker passes its ray offset, which clears creases
+/// of 45° and wider.
+SurfacePoint surface_point(const Geometry& geometry, const TexelCover& cover, int texel, const Eigen::Vector2d& uv,
+                           double inset);
 
 /// True when the closed texel square [x, x+1]×[y, y+1] and the triangle
 /// (a, b, c), in texel units, overlap with positive area or the triangle's

@@ -105,7 +105,7 @@ TEST(Rasterize, SamplePointIsTheTexelCentreInsideElseTheNearestPointOfTheTriangl
       EXPECT_EQ(cover.is_covered(texel), x + y <= 7) << x << "," << y;  // the diagonal is x + y = 7.2 texels
       if (!cover.is_covered(texel)) continue;
       const Vector2d centre((x + 0.5) / 8, (y + 0.5) / 8);
-      const SurfacePoint sp = surface_point(g, cover, texel, centre);
+      const SurfacePoint sp = surface_point(g, cover, texel, centre, /*inset=*/0.0);
       if (centre.sum() <= 0.9) {
         EXPECT_NEAR((sp.p.head<2>() - centre).norm(), 0.0, 1e-12);
       } else {  // the nearest point lies on the diagonal, straight across from the centre
@@ -115,6 +115,31 @@ TEST(Rasterize, SamplePointIsTheTexelCentreInsideElseTheNearestPointOfTheTriangl
     }
   }
   EXPECT_EQ(covered, 36);
+}
+
+TEST(Rasterize, SamplePointOutsideEveryTriangleMovesTheInsetTowardsTheCentroid) {
+  lm::scene::Scene scene;
+  const int m = test::add_material(scene, Vector3d(1, 1, 1));
+  test::add_mesh(scene, {{0, 0, 0}, {0.9, 0, 0}, {0, 0.9, 0}}, {{0, 1, 2}}, {{0, 0}, {0.9, 0}, {0, 0.9}}, m);
+  const Geometry g = flatten_scene(scene, "test");
+  const TexelCover cover = rasterize(g, 8, 8);
+  const Vector2d centroid(0.3, 0.3);
+  constexpr double kInset = 0.01;
+  int outside = 0;
+  for (int y = 0; y < 8; ++y) {
+    for (int x = 0; x < 8 - y; ++x) {
+      const Vector2d centre((x + 0.5) / 8, (y + 0.5) / 8);
+      if (centre.sum() <= 0.9) continue;
+      ++outside;
+      // The nearest point on the diagonal (as above), then kInset metres along the line to the centroid.
+      const Vector2d nearest = centre - Vector2d(0.5, 0.5) * (centre.sum() - 0.9);
+      const Vector2d expected = nearest + kInset * (centroid - nearest).normalized();
+      const SurfacePoint sp = surface_point(g, cover, y * 8 + x, centre, kInset);
+      EXPECT_NEAR((sp.p.head<2>() - expected).norm(), 0.0, 1e-12) << x << "," << y;
+      EXPECT_LT(sp.p.x() + sp.p.y(), 0.9 - 1e-3) << x << "," << y;  // strictly inside, off the border
+    }
+  }
+  EXPECT_EQ(outside, 8);  // the texels the diagonal x + y = 7.2 texels cuts short of their centre
 }
 
 }  // namespace
