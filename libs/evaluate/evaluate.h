@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "evaluate/lookup.h"
 #include "evaluate/metrics.h"
 #include "evaluate/reference.h"
 #include "scene/scene.h"
@@ -22,6 +23,7 @@ inline constexpr double kFarFraction = 1e-4;
 
 struct EvaluateOptions {
   int points = 10000;  ///< N: points on the receivers
+  int worst = 0;       ///< per layout with a lightmap, keep this many points of largest error
   ReferenceOptions reference;
 };
 
@@ -33,6 +35,15 @@ struct LayoutInput {
   const Image* lightmap = nullptr;  ///< R, G, B required; null = density only
   std::string lightmap_path;
   int width = 0, height = 0;  ///< the lightmap's, when there is one
+};
+
+/// A point of large error on one layout: where the layout found it and
+/// which texels its value came from.
+struct WorstPoint {
+  int point = -1;       ///< index into Evaluation::points
+  double error = 0;     ///< lux (point_error)
+  LayoutPoint located;  ///< its triangle, UV and distance on the layout
+  std::array<TexelRead, 4> texels;
 };
 
 struct LayoutResult {
@@ -47,6 +58,7 @@ struct LayoutResult {
   int far_points = 0;       ///< points further than kFarFraction × scene diagonal from it
   std::vector<Eigen::Vector3d> value;  ///< per point, lux (empty without a lightmap)
   std::vector<double> density;         ///< per point, texels/m²
+  std::vector<WorstPoint> worst;       ///< EvaluateOptions::worst of them, largest error first
 };
 
 struct Evaluation {

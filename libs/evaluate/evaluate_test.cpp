@@ -1,5 +1,6 @@
 #include "evaluate/evaluate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -179,6 +180,38 @@ TEST(Evaluate, HardShadowErrorSitsAtTheTransition) {
   const double strip = 0.2, texel = 2.0 / 64;
   const double predicted = 500.0 / std::sqrt(3.0) * std::sqrt(texel / strip);
   EXPECT_NEAR(r.transition.rmse, predicted, 0.08 * predicted);
+}
+
+TEST(Evaluate, WorstPointsAreTheLargestErrorsAndReadTheBadTexel) {
+  const lm::scene::Scene scene = lit_plane();
+  Image map = baked(64, field);
+  constexpr int kBadX = 20, kBadY = 41;
+  constexpr float kBad = 100.0f;
+  for (int c = 0; c < 3; ++c) map.at(c, kBadX, kBadY) += kBad;
+  EvaluateOptions options;
+  options.points = 4000;
+  options.worst = 3;
+  const Evaluation ev = evaluate(scene, "scene.gltf", {layout(scene, &map, 64)}, options);
+  const LayoutResult& r = ev.layouts[0];
+  ASSERT_EQ(r.worst.size(), 3u);
+  std::vector<double> errors;
+  for (std::size_t i = 0; i < r.value.size(); ++i) errors.push_back(point_error(r.value[i], ev.reference[i]));
+  EXPECT_EQ(r.worst[0].error, *std::max_element(errors.begin(), errors.end()));
+  for (std::size_t k = 0; k < r.worst.size(); ++k) {
+    const WorstPoint& w = r.worst[k];
+    EXPECT_EQ(w.error, errors[std::size_t(w.point)]);
+    if (k > 0) {
+      EXPECT_LE(w.error, r.worst[k - 1].error);
+    }
+    // Each of the worst points blends the bad texel: its error is kBad times that texel's weight,
+    // up to the bilinear error of the field at 64² (under 0.05 lx, see above).
+    const auto bad = std::find_if(w.texels.begin(), w.texels.end(),
+                                  [](const TexelRead& t) { return t.x == kBadX && t.y == kBadY; });
+    ASSERT_NE(bad, w.texels.end()) << k;
+    EXPECT_NEAR(w.error, kBad * bad->weight, 0.05) << k;
+  }
+  options.worst = 0;
+  EXPECT_TRUE(evaluate(scene, "scene.gltf", {layout(scene, &map, 64)}, options).layouts[0].worst.empty());
 }
 
 TEST(Evaluate, SameResultsAtOneAndTwoThreads) {

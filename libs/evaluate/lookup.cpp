@@ -1,6 +1,7 @@
 #include "evaluate/lookup.h"
 
 #include <cmath>
+#include <limits>
 
 #include "core/bilinear.h"
 #include "core/error.h"
@@ -18,6 +19,23 @@ Vector3d lightmap_value(const Image& lightmap, const Vector2d& uv) {
   const int r = lightmap.channel_index("R"), g = lightmap.channel_index("G"), b = lightmap.channel_index("B");
   return {bilinear(lightmap, r, uv.x(), uv.y()), bilinear(lightmap, g, uv.x(), uv.y()),
           bilinear(lightmap, b, uv.x(), uv.y())};
+}
+
+std::array<TexelRead, 4> texels_read(const Image& lightmap, const Vector2d& uv) {
+  const BilinearFootprint f = bilinear_footprint(lightmap.width, lightmap.height, uv.x(), uv.y());
+  const int r = lightmap.channel_index("R"), g = lightmap.channel_index("G"), b = lightmap.channel_index("B");
+  const int a = lightmap.channel_index("A");
+  auto read = [&](int x, int y, double weight) {
+    TexelRead t;
+    t.x = x;
+    t.y = y;
+    t.weight = weight;
+    t.coverage = a >= 0 ? lightmap.at(a, x, y) : std::numeric_limits<double>::quiet_NaN();
+    t.value = Vector3d(lightmap.at(r, x, y), lightmap.at(g, x, y), lightmap.at(b, x, y));
+    return t;
+  };
+  return {read(f.x0, f.y0, (1 - f.tx) * (1 - f.ty)), read(f.x1, f.y0, f.tx * (1 - f.ty)),
+          read(f.x0, f.y1, (1 - f.tx) * f.ty), read(f.x1, f.y1, f.tx * f.ty)};
 }
 
 LayoutLookup::LayoutLookup(const lm::scene::Scene& mesh, const std::string& path, int width, int height)

@@ -5,6 +5,7 @@
 // border (CONVENTIONS.md "Lightmap texels", core/bilinear.h).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -29,6 +30,19 @@ double texel_density(const Vector2d& uv0, const Vector2d& uv1, const Vector2d& u
 
 /// R, G, B of `lightmap` at `uv`, bilinear between texel centres, clamped.
 Vector3d lightmap_value(const Image& lightmap, const Vector2d& uv);
+
+/// One of the texels a bilinear lookup blends.
+struct TexelRead {
+  int x = 0, y = 0;     ///< column and row
+  double weight = 0;    ///< its bilinear weight; the four sum to 1
+  double coverage = 0;  ///< its A (1 chart, 0 gutter); NaN when the lightmap has no A
+  Vector3d value{0, 0, 0};  ///< its R, G, B, lux
+};
+
+/// The four texels `lightmap_value(lightmap, uv)` blends, in the order
+/// (x0, y0), (x1, y0), (x0, y1), (x1, y1) of core/bilinear.h: where a value
+/// comes from, and whether gutter texels took part.
+std::array<TexelRead, 4> texels_read(const Image& lightmap, const Vector2d& uv);
 
 /// A layout: the receivers of a mesh with lightmap UVs, at a resolution.
 class LayoutLookup {

@@ -46,6 +46,27 @@ TEST(LightmapValue, ClampsToTheBorderTexelOutsideTheCentres) {
   EXPECT_NEAR(lightmap_value(image, {0.01, 0.5}).x(), 3.0 + 2.0 * (0.5 / 16) - 1.5 * 0.5, 1e-6);
 }
 
+TEST(TexelsRead, AreTheFourTexelsTheLookupBlendsWithTheirWeightsAndCoverage) {
+  Image image = linear_map(16, 8, 3.0, 2.0, -1.5);
+  image.at(3, 5, 2) = 0.0f;  // one gutter texel
+  const Vector2d uv(5.8 / 16, 2.25 / 8);  // between the centres of columns 5, 6 and rows 1, 2
+  const std::array<TexelRead, 4> texels = texels_read(image, uv);
+  const int expected[4][2] = {{5, 1}, {6, 1}, {5, 2}, {6, 2}};
+  // 0.3 of the way from column 5's centre to column 6's, 0.75 from row 1's to row 2's.
+  const double weights[4] = {0.7 * 0.25, 0.3 * 0.25, 0.7 * 0.75, 0.3 * 0.75};
+  Vector3d blended = Vector3d::Zero();
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(texels[k].x, expected[k][0]);
+    EXPECT_EQ(texels[k].y, expected[k][1]);
+    EXPECT_NEAR(texels[k].weight, weights[k], 1e-12);
+    EXPECT_EQ(texels[k].coverage, k == 2 ? 0.0 : 1.0);
+    blended += texels[k].weight * texels[k].value;
+  }
+  EXPECT_NEAR((blended - lightmap_value(image, uv)).norm(), 0.0, 1e-12);
+  const Image without_a(4, 4, {"R", "G", "B"}, 1.0f);
+  EXPECT_TRUE(std::isnan(texels_read(without_a, {0.5, 0.5})[0].coverage));
+}
+
 TEST(TexelDensity, UnitSquareOnAPlaneGivesTexelsOverArea) {
   // A 2 m × 3 m plane covering UV [0, 1]² of a 64 × 32 map: 2048 texels on 6 m².
   lm::scene::Scene scene;

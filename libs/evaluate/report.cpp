@@ -43,6 +43,30 @@ nlohmann::json stats_json(const ErrorStats& s) {
           {"p99", finite(s.p99)},        {"mean_reference", finite(s.mean_reference)}};
 }
 
+nlohmann::json texel_json(const TexelRead& t) {
+  return {{"x", t.x}, {"y", t.y}, {"weight", t.weight}, {"coverage", finite(t.coverage)}, {"value", t.value.mean()}};
+}
+
+nlohmann::json worst_json(const Evaluation& ev, const LayoutResult& layout) {
+  nlohmann::json worst = nlohmann::json::array();
+  for (const WorstPoint& w : layout.worst) {
+    const std::size_t i = std::size_t(w.point);
+    const Vector3d& p = ev.points[i].position;
+    nlohmann::json texels = nlohmann::json::array();
+    for (const TexelRead& t : w.texels) texels.push_back(texel_json(t));
+    worst.push_back({{"point", w.point},
+                     {"position", {p.x(), p.y(), p.z()}},
+                     {"transition", bool(ev.is_transition[i])},
+                     {"reference", ev.reference[i].mean()},
+                     {"value", layout.value[i].mean()},
+                     {"error", w.error},
+                     {"triangle", w.located.triangle},
+                     {"uv", {w.located.uv.x(), w.located.uv.y()}},
+                     {"texels", texels}});
+  }
+  return worst;
+}
+
 }  // namespace
 
 Comparison compare(const LayoutResult& first, const LayoutResult& second) {
@@ -112,6 +136,7 @@ std::string format_json(const Evaluation& ev) {
                           {"elsewhere", finite(layout.density_elsewhere)}};
     l["max_distance_m"] = layout.max_distance;
     l["far_points"] = layout.far_points;
+    if (ev.options.worst > 0 && layout.has_errors) l["worst"] = worst_json(ev, layout);
     layouts.push_back(l);
   }
   doc["layouts"] = layouts;

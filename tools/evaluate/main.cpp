@@ -123,6 +123,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", args.options.reference.seed, "Random seed of the points and samples")
       ->capture_default_str();
+  app.add_option("--worst", args.options.worst,
+                 "In the JSON, the N points of largest error per layout with the texels their values came from")
+      ->check(CLI::Range(0, 100000000))
+      ->capture_default_str();
   app.add_option("--json", args.json, "Also write the results as JSON to FILE ('-' = standard output)");
   app.add_option("--csv", args.csv, "Write one row per point (position, reference, values, errors, densities) "
                                      "to FILE ('-' = standard output)");

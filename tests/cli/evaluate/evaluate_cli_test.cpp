@@ -94,6 +94,39 @@ TEST(EvaluateCli, ConstantOffsetAndComparisonRatios) {
   EXPECT_GT(doc["comparison"]["rmse_ratio_all"].get<double>(), 100.0);
 }
 
+TEST(EvaluateCli, WorstListsTheLargestErrorsWithTheTexelsTheyRead) {
+  const Files f = write_inputs();
+  lm::Image map = closed_form_map(64);
+  for (int c = 0; c < 3; ++c) map.at(c, 10, 50) += 50.0f;
+  lm::exr::write_exr(f.lightmap.string(), map);
+  // ~5 points per texel: the four worst all lie within a texel of the bad texel's centre.
+  const std::string inputs = f.scene.string() + " " + f.scene.string() + " " + f.lightmap.string() + " --points 20000";
+  const auto r = run("evaluate", inputs + " --worst 4 --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json worst = nlohmann::json::parse(r.out)["layouts"][0]["worst"];
+  ASSERT_EQ(worst.size(), 4u);
+  for (std::size_t k = 0; k < worst.size(); ++k) {
+    const nlohmann::json& w = worst[k];
+    EXPECT_NEAR(w["error"].get<double>(), std::abs(w["value"].get<double>() - w["reference"].get<double>()), 1e-9);
+    if (k > 0) {
+      EXPECT_LE(w["error"].get<double>(), worst[k - 1]["error"].get<double>());
+    }
+    ASSERT_EQ(w["texels"].size(), 4u);
+    double weights = 0;
+    bool reads_bad = false;
+    for (const nlohmann::json& t : w["texels"]) {
+      weights += t["weight"].get<double>();
+      reads_bad |= t["x"] == 10 && t["y"] == 50 && t["weight"].get<double>() > 0;
+      EXPECT_EQ(t["coverage"], 1.0);
+    }
+    EXPECT_NEAR(weights, 1.0, 1e-12);
+    EXPECT_TRUE(reads_bad) << w;
+  }
+  const auto plain = run("evaluate", inputs + " --json -");
+  EXPECT_FALSE(nlohmann::json::parse(plain.out)["layouts"][0].contains("worst"));
+  EXPECT_EQ(run("evaluate", inputs + " --worst -1").exit_code, 2);
+}
+
 TEST(EvaluateCli, MapBakedByBakeScoresNearZero) {
   // The suite's own baker on the same closed-form scene: texel centres at 256²
   // (supersample 1), so evaluate must find only interpolation error.
