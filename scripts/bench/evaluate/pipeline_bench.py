@@ -40,7 +40,10 @@ Plots in --results: error_vs_texels.png, error_vs_time.png; summary.md holds
 every table in markdown; machine.txt the date, CPU and load.
 
 Every lightmap comes from scripts/lightmap.mk (EFFECTS=direct, pipeline
-defaults) in --work/SCENE-RES, and make is incremental: a rerun redoes only
+defaults) in --work/SCENE-RES and is scored as the pipeline ships it:
+compose's gutter fill and seam blend on its layout, in float
+(--work/SCENE-RES/shippedK.exr), so that points at chart borders do not
+blend in the raw bake's empty gutter. make is incremental: a rerun redoes only
 the stages whose inputs or tool changed (after a rebuilt relax: relax and
 everything after it) and reuses the other stages' recorded times; --fresh
 starts over. A stage that fails is recorded with its one-line error and the
@@ -70,7 +73,7 @@ SWEEP_FIELDS = ["scene", "resolution", "texels", "status", "seconds", "rmse", "r
                 "density_transition"]
 EQUAL_FIELDS = ["scene", "resolution", "passes", "metric", "adaptive_rmse", "standard_texels_for_equal_error",
                 "texel_ratio", "note"]
-STAGE_FIELDS = ["scene", "resolution", "stage", "seconds", "peak_rss_kib"]
+STAGE_FIELDS = ["scene", "resolution", "stage", "seconds", "cpu_seconds", "peak_rss_kib"]
 SCENE_FIELDS = ["scene", "resolution", "status", "transition_points", "density_standard_transition",
                 "density_adaptive_transition", "density_ratio_transition", "density_ratio_elsewhere",
                 "rmse_ratio_transition", "rmse_ratio_all"]
@@ -113,20 +116,39 @@ class Pipeline:
         stages = self.stages()
         return round(sum(stages[n]["seconds"] for n in names), 3) if all(n in stages for n in names) else None
 
+    def shipped(self, k):
+        """Pass k's lightmap as the pipeline ships it: compose's gutter fill and seam blend, in float.
+
+        A raw bake holds 0 in its gutter, and the bilinear lookup of a point within half a texel of a chart
+        border blends it in; a GPU reads the composed map."""
+        result = self.out / f"shipped{k}.exr"
+        if not is_fresh(result, [self.args.bin / "compose", self.lightmap(k), self.layout(k)]):
+            run_tool([str(self.args.bin / "compose"), "--direct", str(self.lightmap(k)), "--seams",
+                      str(self.layout(k)), "--pixel-type", "float", "-o", str(result), "--quiet"])
+        return result
+
     def evaluate(self, k):
-        """evaluate's JSON for pass k's layout and lightmap, against the standard layout when k > 0."""
+        """evaluate's JSON for pass k's layout and shipped lightmap, against the standard layout when k > 0."""
         result = self.out / f"evaluate{k}-{self.args.points}.json"
-        inputs = [self.args.bin / "evaluate", self.layout(k), self.lightmap(k), self.layout(0), self.lightmap(0)]
-        if result.exists() and all(p.stat().st_mtime < result.stat().st_mtime for p in inputs):
-            return json.loads(result.read_text())
-        command = [str(self.args.bin / "evaluate"), str(self.scene_path), str(self.layout(k)),
-                   str(self.lightmap(k)), "--points", str(self.args.points), "--json", str(result), "--quiet"]
-        if k > 0:
-            command += ["--compare", str(self.layout(0)), str(self.lightmap(0))]
-        done = subprocess.run(command, capture_output=True, text=True)
-        if done.returncode != 0:
-            raise RuntimeError(done.stderr.strip().splitlines()[-1])
+        maps = [self.shipped(k)] + ([self.shipped(0)] if k > 0 else [])
+        if not is_fresh(result, [self.args.bin / "evaluate", self.layout(k), self.layout(0)] + maps):
+            command = [str(self.args.bin / "evaluate"), str(self.scene_path), str(self.layout(k)), str(maps[0]),
+                       "--points", str(self.args.points), "--json", str(result), "--quiet"]
+            run_tool(command + (["--compare", str(self.layout(0)), str(maps[1])] if k > 0 else []))
         return json.loads(result.read_text())
+
+
+def is_fresh(result, inputs):
+    """True when `result` exists and is newer than every input."""
+    return result.exists() and all(p.stat().st_mtime < result.stat().st_mtime for p in inputs)
+
+
+def run_tool(command):
+    """Runs one tool; raises RuntimeError with its last stderr line when it fails (warnings are ignored)."""
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        lines = done.stderr.strip().splitlines()
+        raise RuntimeError(lines[-1] if lines else f"{pathlib.Path(command[0]).name} exited with {done.returncode}")
 
 
 def metrics(doc):
@@ -161,8 +183,10 @@ def run_adaptive(pipeline, passes):
     log(f"{pipeline.scene} {pipeline.resolution}^2 K={passes}: {time.perf_counter() - start:.0f} s, "
         f"{failure or 'ok'}")
     rows = [scored_row(pipeline, k, failure) for k in range(passes + 1)]
+    # Records of stages run before scripts/stage recorded CPU time have none.
     stages = [dict(scene=pipeline.scene, resolution=pipeline.resolution, stage=name, seconds=s["seconds"],
-                   peak_rss_kib=s["peak_rss_kib"]) for name, s in sorted(pipeline.stages().items())]
+                   cpu_seconds=s.get("cpu_seconds"), peak_rss_kib=s["peak_rss_kib"])
+              for name, s in sorted(pipeline.stages().items())]
     return rows, stages
 
 
