@@ -22,7 +22,9 @@ system, all threads) and peak resident memory. Written to --results:
 - stage_scaling.md: the tables and the fitted exponents (slope of log time,
   or log memory, against log texels over the two largest resolutions), with
   the machine, the date and the load average before and after.
-The demo at 256^2 .. 2048^2 takes about 10 min on the shared 2-core machine.
+On 2026-12-13, at load 9-14 on the shared 2-core machine, the demo took 20 min
+up to 1024^2, 15 min of it relax at 1024^2 (250 s CPU): relax at 2048^2 on the
+demo's gradient needs some 1000 s CPU more, so give --timeout.
 """
 import argparse
 import csv
