@@ -30,10 +30,10 @@ std::vector<LayoutPoint> locate_all(const LayoutLookup& lookup, const std::vecto
 }
 
 // The `count` points of largest error, ties broken by point index so the order is deterministic.
-std::vector<WorstPoint> worst_points(const LayoutResult& r, const std::vector<LayoutPoint>& located,
-                                     const Image& lightmap, const Evaluation& ev, int count) {
+std::vector<WorstPoint> worst_points(const std::vector<Vector3d>& value, const std::vector<Vector3d>& reference,
+                                     const std::vector<LayoutPoint>& located, const Image& lightmap, int count) {
   std::vector<double> error(located.size());
-  for (std::size_t i = 0; i < located.size(); ++i) error[i] = point_error(r.value[i], ev.reference[i]);
+  for (std::size_t i = 0; i < located.size(); ++i) error[i] = point_error(value[i], reference[i]);
   std::vector<int> order(located.size());
   std::iota(order.begin(), order.end(), 0);
   const auto kept = order.begin() + std::min<std::ptrdiff_t>(count, std::ptrdiff_t(order.size()));
@@ -69,7 +69,7 @@ LayoutResult evaluate_layout(const LayoutInput& input, const Evaluation& ev) {
     r.all = error_stats(r.value, ev.reference);
     r.transition = error_stats(r.value, ev.reference, ev.is_transition);
     r.elsewhere = error_stats(r.value, ev.reference, elsewhere);
-    r.worst = worst_points(r, located, *input.lightmap, ev, ev.options.worst);
+    r.worst = worst_points(r.value, ev.reference, located, *input.lightmap, ev.options.worst);
   }
   r.density_all = selected_mean(r.density);
   r.density_transition = selected_mean(r.density, ev.is_transition);
