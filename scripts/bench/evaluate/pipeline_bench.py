@@ -40,9 +40,8 @@ Plots in --results: error_vs_texels.png, error_vs_time.png; summary.md holds
 every table in markdown; machine.txt the date, CPU and load.
 
 Every lightmap comes from scripts/lightmap.mk (EFFECTS=direct, pipeline
-defaults) in --work/SCENE-RES and is scored as the pipeline ships it:
-compose's gutter fill and seam blend on its layout, in float
-(--work/SCENE-RES/shippedK.exr), so that points at chart borders do not
+defaults) in --work/SCENE-RES and is scored after compose's gutter fill, in
+float (--work/SCENE-RES/filledK.exr), so that points at chart borders do not
 blend in the raw bake's empty gutter. make is incremental: a rerun redoes only
 the stages whose inputs or tool changed (after a rebuilt relax: relax and
 everything after it) and reuses the other stages' recorded times; --fresh
@@ -116,21 +115,22 @@ class Pipeline:
         stages = self.stages()
         return round(sum(stages[n]["seconds"] for n in names), 3) if all(n in stages for n in names) else None
 
-    def shipped(self, k):
-        """Pass k's lightmap as the pipeline ships it: compose's gutter fill and seam blend, in float.
+    def filled(self, k):
+        """Pass k's lightmap after compose's gutter fill, in float.
 
         A raw bake holds 0 in its gutter, and the bilinear lookup of a point within half a texel of a chart
-        border blends it in; a GPU reads the composed map."""
-        result = self.out / f"shipped{k}.exr"
-        if not is_fresh(result, [self.args.bin / "compose", self.lightmap(k), self.layout(k)]):
-            run_tool([str(self.args.bin / "compose"), "--direct", str(self.lightmap(k)), "--seams",
-                      str(self.layout(k)), "--pixel-type", "float", "-o", str(result), "--quiet"])
+        border blends it in. compose's seam blend is left out: by default it also blends across creases,
+        where the light really changes, and that error is not the layout's."""
+        result = self.out / f"filled{k}.exr"
+        if not is_fresh(result, [self.args.bin / "compose", self.lightmap(k)]):
+            run_tool([str(self.args.bin / "compose"), "--direct", str(self.lightmap(k)), "--pixel-type", "float",
+                      "-o", str(result), "--quiet"])
         return result
 
     def evaluate(self, k):
-        """evaluate's JSON for pass k's layout and shipped lightmap, against the standard layout when k > 0."""
+        """evaluate's JSON for pass k's layout and filled lightmap, against the standard layout when k > 0."""
         result = self.out / f"evaluate{k}-{self.args.points}.json"
-        maps = [self.shipped(k)] + ([self.shipped(0)] if k > 0 else [])
+        maps = [self.filled(k)] + ([self.filled(0)] if k > 0 else [])
         if not is_fresh(result, [self.args.bin / "evaluate", self.layout(k), self.layout(0)] + maps):
             command = [str(self.args.bin / "evaluate"), str(self.scene_path), str(self.layout(k)), str(maps[0]),
                        "--points", str(self.args.points), "--json", str(result), "--quiet"]
