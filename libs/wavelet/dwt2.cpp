@@ -8,7 +8,6 @@
 
 #include "core/error.h"
 #include "wavelet/line_transform.h"
-#include "wavelet/storage.h"
 
 namespace lm::wavelet {
 namespace {
@@ -17,15 +16,16 @@ namespace {
 // cache line at a time rather than one float per line.
 constexpr int kColumnBlock = 16;
 
-// Filters the first `n` entries of each selected line of `buf` (stride `stride`
-// between rows) and writes lo to [0, m) and hi to [m, 2m) of the same line.
 template <class T>
 struct ColumnScratch {
   std::vector<T> lines, out, z;
 };
 
+// Filters the first `n` entries of each of the first `columns` columns of
+// `buf` (stride `stride` between rows) and writes lo to rows [0, m) and hi to
+// rows [m, 2m) of the same column.
 template <class T>
-void transform_columns(std::vector<T>& buf, std::size_t stride, int columns, int n, Filter filter, Mode mode) {
+void transform_columns(Texels<T>& buf, std::size_t stride, int columns, int n, Filter filter, Mode mode) {
   const int m = band_length(n, filter, mode);
   // Line strides off a power of two, so that the lines of a block do not all
   // fall into the same cache set.
@@ -59,7 +59,7 @@ void transform_columns(std::vector<T>& buf, std::size_t stride, int columns, int
 }
 
 template <class T>
-void transform_rows(std::vector<T>& buf, std::size_t stride, int rows, int n, Filter filter, Mode mode) {
+void transform_rows(Texels<T>& buf, std::size_t stride, int rows, int n, Filter filter, Mode mode) {
   const int m = band_length(n, filter, mode);
   tbb::enumerable_thread_specific<std::vector<T>> scratch;
   tbb::parallel_for(tbb::blocked_range<int>(0, rows, 8), [&](const tbb::blocked_range<int>& range) {
@@ -70,6 +70,37 @@ void transform_rows(std::vector<T>& buf, std::size_t stride, int rows, int n, Fi
       detail::dwt_line(row, n, filter, mode, row, row + m, z);
     }
   });
+}
+
+// Copies the image into the top-left corner of the (larger) packed plane. This
+// is the first write to the packed plane's pages, so it runs over blocks of
+// rows in parallel: each thread faults in its own pages. (The column pass
+// could read the image directly, but each of its tasks writes every row, and
+// two threads faulting the same huge page both clear it, one in vain.)
+template <class T>
+void copy_rows(const Plane<T>& image, Plane<T>& packed) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, image.height, 16), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y != rows.end(); ++y)
+      std::copy_n(image.texels.begin() + std::ptrdiff_t(y) * image.width, image.width,
+                  packed.texels.begin() + std::ptrdiff_t(y) * packed.width);
+  });
+}
+
+// The width × height plane that the two passes work in: the image's own buffer
+// when the sizes agree, else a new one (left unwritten outside the image's
+// corner: the column and row passes write those texels before they read them).
+template <class T>
+Plane<T> packed_plane(Plane<T> image, int width, int height) {
+  Plane<T> packed;
+  packed.width = width;
+  packed.height = height;
+  if (width == image.width && height == image.height) {
+    packed.texels = std::move(image.texels);
+  } else {
+    packed.texels.resize(std::size_t(width) * std::size_t(height));
+    copy_rows(image, packed);
+  }
+  return packed;
 }
 
 template <class T>
@@ -87,18 +118,7 @@ Plane<T> dwt2_packed(Plane<T> image, Filter filter, Mode mode) {
   const int w = image.width, h = image.height;
   if (w <= 0 || h <= 0) throw Error("dwt2: empty image");
   const int mw = band_length(w, filter, mode), mh = band_length(h, filter, mode);
-  Plane<T> packed;
-  packed.width = 2 * mw;
-  packed.height = 2 * mh;
-  if (packed.width == w && packed.height == h) {
-    packed.texels = std::move(image.texels);
-  } else {
-    packed.texels = detail::image_buffer<T>(std::size_t(packed.width) * std::size_t(packed.height));
-    for (int y = 0; y < h; ++y)
-      std::copy_n(image.texels.begin() + std::ptrdiff_t(y) * w, w,
-                  packed.texels.begin() + std::ptrdiff_t(y) * packed.width);
-    image.texels = std::vector<T>();
-  }
+  Plane<T> packed = packed_plane(std::move(image), 2 * mw, 2 * mh);
   const std::size_t stride = std::size_t(packed.width);
   transform_columns(packed.texels, stride, w, h, filter, mode);
   transform_rows(packed.texels, stride, packed.height, w, filter, mode);
@@ -131,7 +151,8 @@ Image band_image(const Image& lightmap, Filter filter, Mode mode) {
     Plane<float> plane(0, 0);
     plane.width = lightmap.width;
     plane.height = lightmap.height;
-    plane.texels = lightmap.channel(name).texels;
+    const std::vector<float>& channel = lightmap.channel(name).texels;
+    plane.texels.assign(channel.begin(), channel.end());
     const Plane<float> packed = dwt2_packed(std::move(plane), filter, mode);
     for (int b = 0; b < 4; ++b) {
       const int x0 = (b & 1) ? mw : 0, y0 = (b & 2) ? mh : 0;

@@ -29,7 +29,7 @@ void expect_bands_match_pywt(const std::vector<test::PywtInput<T>>& inputs, doub
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const test::PywtInput<T>& in = inputs[i];
     Plane<T> image(in.width, in.height);
-    image.texels = in.values;
+    image.texels.assign(in.values.begin(), in.values.end());
     double scale = 0.0;
     for (T v : in.values) scale = std::max(scale, std::abs(double(v)));
     std::size_t k = 0;
@@ -102,7 +102,8 @@ TEST(Dwt2, BandsEqualPywtInFloatForRandomImagesAndLightmaps) {
 
 TEST(Dwt2, PeriodizationOfEvenSizesWorksInTheImageBuffer) {
   Plane<double> image(16, 8);
-  image.texels = test::random_values(16, 8, 3);
+  const std::vector<double> v = test::random_values(16, 8, 3);
+  image.texels.assign(v.begin(), v.end());
   const double* buffer = image.texels.data();
   const Plane<double> packed = dwt2_packed(std::move(image), Filter::D4, Mode::Periodization);
   EXPECT_EQ(packed.texels.data(), buffer);

@@ -3,7 +3,8 @@
 #pragma once
 
 #include <cstddef>
-#include <vector>
+
+#include "wavelet/storage.h"
 
 namespace lm::wavelet {
 
@@ -11,7 +12,9 @@ template <class T>
 struct Plane {
   int width = 0;
   int height = 0;
-  std::vector<T> texels;  ///< width × height values, row-major (texel (x, y) at y*width + x)
+  /// width × height values, row-major (texel (x, y) at y*width + x); on huge
+  /// pages, and unwritten after a value-less resize (storage.h).
+  Texels<T> texels;
 
   Plane() = default;
   Plane(int w, int h, T fill = T(0)) : width(w), height(h), texels(std::size_t(w) * std::size_t(h), fill) {}

@@ -28,14 +28,15 @@ inline Plane<float> bench_plane() {
     return plane;
   }
   const Image lightmap = test::synthetic_lightmap(side, side);
-  plane.texels = lightmap.channel("R").texels;
+  const std::vector<float>& r = lightmap.channel("R").texels;
+  plane.texels.assign(r.begin(), r.end());
   return plane;
 }
 
 /// The plane as a lightmap (R = G = B = plane, A = coverage 1 where plane > 0).
 inline Image bench_lightmap(const Plane<float>& plane) {
   Image image(plane.width, plane.height, lightmap_channels(), 1.0f);
-  for (int c = 0; c < 3; ++c) image.channels[std::size_t(c)].texels = plane.texels;
+  for (int c = 0; c < 3; ++c) image.channels[std::size_t(c)].texels.assign(plane.texels.begin(), plane.texels.end());
   return image;
 }
 

@@ -7,6 +7,11 @@ noise, seeded), times pywt.dwt2 per filter and mode (single-threaded, as
 PyWavelets is), runs bench_wavelet (Google Benchmark) on the same file at 1
 and 2 threads, measures the peak memory of D4 with wavelet_memory, and prints
 a Markdown table. Usage: run.py BUILD_DIR [--side N] [--repeats N]
+
+Each of our cases runs --repeats times, the repetitions of all cases in a
+random interleaving (so the 1- and 2-thread runs of a case see the same load
+on a shared machine), and the median is reported, with the CPU time of the
+whole process (user and system: page faults are system time).
 """
 import argparse, json, os, subprocess, sys, tempfile, time
 
@@ -16,6 +21,19 @@ import pywt
 FILTERS = [("haar", "haar"), ("d4", "db2"), ("d12", "db6"), ("d16", "db8"), ("d20", "db10"),
            ("cdf53", "bior2.2"), ("cdf97", "bior4.4")]
 MODES = ["periodization", "symmetric"]
+
+
+class Times:
+    """Median wall time and process CPU time (every thread) of one case, in seconds."""
+
+    def __init__(self, wall, user, system):
+        self.wall, self.user, self.system = wall, user, system
+
+    def cpu(self):
+        return self.user + self.system
+
+    def cpu_text(self):
+        return "%.3f + %.3f" % (self.user, self.system)
 
 
 def make_image(side):
@@ -37,15 +55,19 @@ def time_pywt(image, wavelet, mode, repeats):
     return wall, cpu
 
 
+def load_text():
+    return "%.1f / %.1f / %.1f" % os.getloadavg()
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("build_dir")
     parser.add_argument("--side", type=int, default=4096)
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
     bin_dir = os.path.join(args.build_dir, "bin")
     image = make_image(args.side)
-    load_before = os.getloadavg()[0]
+    load_before = load_text()
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "image.f32")
         image.tofile(path)
@@ -53,14 +75,14 @@ def main():
         ours = {}
         out = subprocess.run([os.path.join(bin_dir, "bench_wavelet"), "--benchmark_format=json",
                               "--benchmark_repetitions=%d" % args.repeats,
+                              "--benchmark_enable_random_interleaving=true",
                               "--benchmark_report_aggregates_only=true"],
                              env=env, check=True, capture_output=True, text=True).stdout
         for b in json.loads(out)["benchmarks"]:
             if b.get("aggregate_name") != "median":
                 continue
             key = (b["name"].split("/")[0].split("_", 1)[1], b["label"])
-            ours[key] = b["real_time"] / 1000.0  # s
-            ours[key + ("cpu",)] = b["cpu_time"] / 1000.0  # CPU of the benchmark thread
+            ours[key] = Times(b["real_time"] / 1000.0, b["user_s"], b["system_s"])
         memory = []
         for what in ["bands-periodization", "bands-symmetric", "gradient"]:
             lines = subprocess.run([os.path.join(bin_dir, "wavelet_memory"), what], env=env, check=True,
@@ -81,23 +103,26 @@ def main():
     for name, pyname in FILTERS:
         for mode in MODES:
             rows.append((name, pyname, mode) + time_pywt(image, pyname, mode, args.repeats))
-    print("Load average (1 min) %.1f before, %.1f after, on %d cores.\n" % (load_before, os.getloadavg()[0], os.cpu_count()))
-    print("## dwt2, %d² float32, one level (ours: median of %d; PyWavelets: best of %d)\n" % (args.side, args.repeats, args.repeats))
-    print("Wall time, and in brackets CPU time of the computing thread (what contention does not inflate).\n")
+    print("Load average (1, 5, 15 min) %s before, %s after, on %d cores.\n" % (load_before, load_text(), os.cpu_count()))
+    print("## dwt2, %d² float32, one level (ours: median of %d, interleaved; PyWavelets: best of %d)\n"
+          % (args.side, args.repeats, args.repeats))
+    print("Wall time; in brackets PyWavelets' CPU time and our process CPU time as user + system"
+          " (the ratio in brackets is of CPU times).\n")
     print("| filter | mode | pywt.dwt2 (s) | ours 1 thread (s) | pywt / ours | ours 2 threads (s) | 2-thread speed-up |")
     print("|---|---|---|---|---|---|---|")
     for name, pyname, mode, p, pc in rows:
-        key1, key2 = ("Dwt2", "%s/%s/threads:1" % (name, mode)), ("Dwt2", "%s/%s/threads:2" % (name, mode))
-        one, one_cpu, two = ours[key1], ours[key1 + ("cpu",)], ours[key2]
-        print("| %s (%s) | %s | %.3f (%.3f) | %.3f (%.3f) | %.1f× (%.1f×) | %.3f | %.2f× |" %
-              (name, pyname, mode, p, pc, one, one_cpu, p / one, pc / one_cpu, two, one / two))
+        one = ours[("Dwt2", "%s/%s/threads:1" % (name, mode))]
+        two = ours[("Dwt2", "%s/%s/threads:2" % (name, mode))]
+        print("| %s (%s) | %s | %.3f (%.3f) | %.3f (%s) | %.1f× (%.1f×) | %.3f (%s) | %.2f× |" %
+              (name, pyname, mode, p, pc, one.wall, one.cpu_text(), p / one.wall, pc / one.cpu(), two.wall,
+               two.cpu_text(), one.wall / two.wall))
     print("\n## gradient (--relative, symmetric), %d² lightmap\n" % args.side)
     print("| filter | 1 thread (s) | 2 threads (s) | speed-up |")
     print("|---|---|---|---|")
     for name, _ in FILTERS:
-        key = ("Gradient", "%s/threads:1" % name)
-        one, two = ours[key], ours[("Gradient", "%s/threads:2" % name)]
-        print("| %s | %.3f (%.3f) | %.3f | %.2f× |" % (name, one, ours[key + ("cpu",)], two, one / two))
+        one, two = ours[("Gradient", "%s/threads:1" % name)], ours[("Gradient", "%s/threads:2" % name)]
+        print("| %s | %.3f (%s) | %.3f (%s) | %.2f× |" % (name, one.wall, one.cpu_text(), two.wall, two.cpu_text(),
+                                                       one.wall / two.wall))
     print("\n## peak memory of D4 (MiB)\n")
     print("| job | input | output | input + output | added by the transform | peak RSS |")
     print("|---|---|---|---|---|---|")

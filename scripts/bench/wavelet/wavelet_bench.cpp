@@ -2,6 +2,7 @@
 // filter (compare with pywt.dwt2 in run.py) and the full gradient, at 1 and 2
 // threads. Run through run.py, which writes the image and times PyWavelets.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 #include <tbb/global_control.h>
 
 #include "bench_image.h"
@@ -21,18 +22,56 @@ const Image& lightmap() {
   return map;
 }
 
+// CPU seconds of the whole process (every thread), user and system apart:
+// page faults count as system time.
+struct CpuTime {
+  double user = 0.0, system = 0.0;
+};
+
+double seconds(const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); }
+
+CpuTime process_cpu_time() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return {seconds(usage.ru_utime), seconds(usage.ru_stime)};
+}
+
+// Adds the process CPU time of each timed section; reports it per iteration.
+class CpuCounter {
+ public:
+  void start() { begin_ = process_cpu_time(); }
+  void stop() {
+    const CpuTime end = process_cpu_time();
+    total_.user += end.user - begin_.user;
+    total_.system += end.system - begin_.system;
+  }
+  void report(benchmark::State& state) const {
+    state.counters["user_s"] = benchmark::Counter(total_.user, benchmark::Counter::kAvgIterations);
+    state.counters["system_s"] = benchmark::Counter(total_.system, benchmark::Counter::kAvgIterations);
+  }
+
+ private:
+  CpuTime begin_, total_;
+};
+
 void BM_Dwt2(benchmark::State& state) {
   const Filter filter = all_filters()[std::size_t(state.range(0))];
   const Mode mode = state.range(1) ? Mode::Symmetric : Mode::Periodization;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(2)));
   state.SetLabel(filter_name(filter) + "/" + mode_name(mode) + "/threads:" + std::to_string(state.range(2)));
+  CpuCounter cpu;
   for (auto _ : state) {
     state.PauseTiming();
     Plane<float> copy = image();  // the copy is the caller's; the transform then works in it
+    cpu.start();
     state.ResumeTiming();
     Plane<float> packed = dwt2_packed(std::move(copy), filter, mode);
     benchmark::DoNotOptimize(packed.texels.data());
+    state.PauseTiming();
+    cpu.stop();
+    state.ResumeTiming();
   }
+  cpu.report(state);
   state.SetBytesProcessed(std::int64_t(state.iterations()) * std::int64_t(image().texels.size() * sizeof(float)));
 }
 
@@ -42,10 +81,14 @@ void BM_Gradient(benchmark::State& state) {
   options.relative = true;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
   state.SetLabel(filter_name(options.filter) + "/threads:" + std::to_string(state.range(1)));
+  CpuCounter cpu;
   for (auto _ : state) {
+    cpu.start();
     Gradient g = gradient(lightmap(), options);
     benchmark::DoNotOptimize(g.image.channels.data());
+    cpu.stop();
   }
+  cpu.report(state);
 }
 
 void dwt2_arguments(benchmark::internal::Benchmark* b) {
