@@ -1,8 +1,9 @@
 // Image-sized buffers that fault in fast. On this suite's machines (VMs) a
 // first touch of 4 KiB pages costs ~3 ms per MiB of CPU, as much as the
-// transform itself, and freeing 64 MiB of them takes ~8 ms; transparent huge
-// pages (2 MiB) cut both many times. So a buffer is advised onto huge pages
-// before anything writes it.
+// transform itself, and freeing 64 MiB of them takes 10-30 ms; on
+// transparent huge pages (2 MiB) the first touch costs a fraction of that and
+// the free 0.3 ms. So a buffer is advised onto huge pages before anything
+// writes it.
 #pragma once
 
 #include <cstdint>

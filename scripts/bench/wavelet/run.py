@@ -24,16 +24,22 @@ MODES = ["periodization", "symmetric"]
 
 
 class Times:
-    """Median wall time and process CPU time (every thread) of one case, in seconds."""
+    """Median wall time, process CPU time (every thread) and the calling thread's
+    CPU time of one case, in seconds."""
 
-    def __init__(self, wall, user, system):
-        self.wall, self.user, self.system = wall, user, system
+    def __init__(self, wall, user, system, caller):
+        self.wall, self.user, self.system, self.caller = wall, user, system, caller
 
     def cpu(self):
         return self.user + self.system
 
     def cpu_text(self):
         return "%.3f + %.3f" % (self.user, self.system)
+
+    def caller_share(self):
+        """The calling thread's share of the CPU: 50 % on 2 threads when nothing
+        is serial; a serial part s of the CPU time C raises it to (s + (C - s)/2)/C."""
+        return 100.0 * self.caller / self.cpu()
 
 
 def make_image(side):
@@ -82,7 +88,7 @@ def main():
             if b.get("aggregate_name") != "median":
                 continue
             key = (b["name"].split("/")[0].split("_", 1)[1], b["label"])
-            ours[key] = Times(b["real_time"] / 1000.0, b["user_s"], b["system_s"])
+            ours[key] = Times(b["real_time"] / 1000.0, b["user_s"], b["system_s"], b["cpu_time"] / 1000.0)
         memory = []
         for what in ["bands-periodization", "bands-symmetric", "gradient"]:
             lines = subprocess.run([os.path.join(bin_dir, "wavelet_memory"), what], env=env, check=True,
@@ -108,21 +114,23 @@ def main():
           % (args.side, args.repeats, args.repeats))
     print("Wall time; in brackets PyWavelets' CPU time and our process CPU time as user + system"
           " (the ratio in brackets is of CPU times).\n")
-    print("| filter | mode | pywt.dwt2 (s) | ours 1 thread (s) | pywt / ours | ours 2 threads (s) | 2-thread speed-up |")
-    print("|---|---|---|---|---|---|---|")
+    print("The calling thread's share is of the 2-thread run's CPU time: 50 % when nothing is serial.\n")
+    print("| filter | mode | pywt.dwt2 (s) | ours 1 thread (s) | pywt / ours | ours 2 threads (s) | calling thread's share"
+          " | 2-thread speed-up |")
+    print("|---|---|---|---|---|---|---|---|")
     for name, pyname, mode, p, pc in rows:
         one = ours[("Dwt2", "%s/%s/threads:1" % (name, mode))]
         two = ours[("Dwt2", "%s/%s/threads:2" % (name, mode))]
-        print("| %s (%s) | %s | %.3f (%.3f) | %.3f (%s) | %.1f× (%.1f×) | %.3f (%s) | %.2f× |" %
+        print("| %s (%s) | %s | %.3f (%.3f) | %.3f (%s) | %.1f× (%.1f×) | %.3f (%s) | %.0f %% | %.2f× |" %
               (name, pyname, mode, p, pc, one.wall, one.cpu_text(), p / one.wall, pc / one.cpu(), two.wall,
-               two.cpu_text(), one.wall / two.wall))
+               two.cpu_text(), two.caller_share(), one.wall / two.wall))
     print("\n## gradient (--relative, symmetric), %d² lightmap\n" % args.side)
-    print("| filter | 1 thread (s) | 2 threads (s) | speed-up |")
-    print("|---|---|---|---|")
+    print("| filter | 1 thread (s) | 2 threads (s) | calling thread's share | speed-up |")
+    print("|---|---|---|---|---|")
     for name, _ in FILTERS:
         one, two = ours[("Gradient", "%s/threads:1" % name)], ours[("Gradient", "%s/threads:2" % name)]
-        print("| %s | %.3f (%s) | %.3f (%s) | %.2f× |" % (name, one.wall, one.cpu_text(), two.wall, two.cpu_text(),
-                                                       one.wall / two.wall))
+        print("| %s | %.3f (%s) | %.3f (%s) | %.0f %% | %.2f× |" % (name, one.wall, one.cpu_text(), two.wall,
+                                                               two.cpu_text(), two.caller_share(), one.wall / two.wall))
     print("\n## peak memory of D4 (MiB)\n")
     print("| job | input | output | input + output | added by the transform | peak RSS |")
     print("|---|---|---|---|---|---|")
