@@ -260,7 +260,7 @@ TEST(Direct, EarlyExitKeepsLitAndShadowedTexelsExactAndSkipsTheirRays) {
       EXPECT_NEAR(texel(fast, x, y), setup.expected(px, py), 1e-5 * (1 + setup.expected(px, py))) << x << "," << y;
     }
   }
-  // The early exit misses penumbra texels whose first 8 samples all agree,
+  // The early exit misses penumbra texels whose first 32 samples all agree,
   // mostly at the dark end: bounded, not free.
   EXPECT_LT(penumbra_error(setup, fast, res), 2 * penumbra_error(setup, full, res) + 0.01);
 }

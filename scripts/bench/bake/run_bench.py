@@ -76,7 +76,7 @@ def tables(data):
                   "bare stream loop 1 → 2 threads wall | bare CPU(1) / CPU(2) |",
               "|---|---|---|---|---|---|"] + speedups
     lines += ["", "| early exit | time (ms) | rays | penumbra points | RMS error / peak vs 1024 spp |", "|---|---|---|---|---|"]
-    for arg, label in (("1", "on (8 first samples)"), ("0", "off")):
+    for arg, label in (("1", "on (kEarlyExitSamples first samples)"), ("0", "off")):
         b = rows.get(("BM_EarlyExit", arg))
         if b:
             lines.append(f"| {label} | {b['real_time']:.0f} | {b['rays']:.3g} | {b['penumbra_points']:.0f} | "
