@@ -26,7 +26,11 @@ BAKE_OPTS ?=
 # gamma < 1 lifts the weak transition energy of penumbrae and shadow tails; on
 # the demo it took the density gain at transitions from 1.03x to 1.12x.
 WAVELET_OPTS ?= --gamma 0.5
-RELAX_OPTS ?=
+# --dynamic: the transfer coefficient at each edge's stability bound. The
+# warp follows the springs, not k, but later passes spend most of relax's
+# steps waiting for the energy to even out: on soft_shadow at 256² pass 2
+# took 5 990 steps (25 s CPU) with it against 11 724 (49 s) without.
+RELAX_OPTS ?= --dynamic
 # remap refines the meshes where the warp bends them (at most ~8 triangles per
 # texel) and damps the warp only where splitting cannot help; at 256² this gives
 # 1.15-3.1x the texel density at transitions of --no-refine (docs/remap.md).
