@@ -77,7 +77,11 @@ void blend_layout_seams(const Args& args, const lm::scene::Scene& scene, lm::Ima
   std::snprintf(mismatch, sizeof mismatch, "%.6g -> %.6g", blend.report.mismatch_before, blend.report.mismatch_after);
   attributes["compose:seam_edges"] = std::to_string(blend.report.edges);
   attributes["compose:seam_mismatch"] = mismatch;
-  if (seams.empty()) lm::cli::warn(args.seams + ": no UV seams found (nothing to blend)");
+  if (seams.empty()) {
+    char angle[32];
+    std::snprintf(angle, sizeof angle, "%g", args.search.max_crease_deg);
+    lm::cli::warn(args.seams + ": no UV seams between faces meeting at " + angle + "° or less (nothing to blend)");
+  }
 }
 
 // The EXR, then the PNG preview and the scene; a failure after the EXR
