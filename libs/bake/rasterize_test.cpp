@@ -90,12 +90,17 @@ TEST(Rasterize, ThinSliverStillGetsEveryTexelItCrosses) {
   EXPECT_FALSE(triangle_overlaps_texel(a, b, c, 3, 1));
 }
 
-TEST(Rasterize, SamplePointIsTheTexelCentreInsideElseTheNearestPointOfTheTriangle) {
+// One triangle whose UVs are its world (x, y), legs 0.9 long: the diagonal
+// x + y = 0.9 crosses texels of an 8² map.
+Geometry diagonal_triangle() {
   lm::scene::Scene scene;
   const int m = test::add_material(scene, Vector3d(1, 1, 1));
-  // One triangle whose UVs are its world (x, y): the diagonal crosses texels.
   test::add_mesh(scene, {{0, 0, 0}, {0.9, 0, 0}, {0, 0.9, 0}}, {{0, 1, 2}}, {{0, 0}, {0.9, 0}, {0, 0.9}}, m);
-  const Geometry g = flatten_scene(scene, "test");
+  return flatten_scene(scene, "test");
+}
+
+TEST(Rasterize, SamplePointIsTheTexelCentreInsideElseTheNearestPointOfTheTriangle) {
+  const Geometry g = diagonal_triangle();
   const TexelCover cover = rasterize(g, 8, 8);
   int covered = 0;
   for (int y = 0; y < 8; ++y) {
@@ -118,10 +123,7 @@ TEST(Rasterize, SamplePointIsTheTexelCentreInsideElseTheNearestPointOfTheTriangl
 }
 
 TEST(Rasterize, SamplePointOutsideEveryTriangleMovesTheInsetTowardsTheCentroid) {
-  lm::scene::Scene scene;
-  const int m = test::add_material(scene, Vector3d(1, 1, 1));
-  test::add_mesh(scene, {{0, 0, 0}, {0.9, 0, 0}, {0, 0.9, 0}}, {{0, 1, 2}}, {{0, 0}, {0.9, 0}, {0, 0.9}}, m);
-  const Geometry g = flatten_scene(scene, "test");
+  const Geometry g = diagonal_triangle();
   const TexelCover cover = rasterize(g, 8, 8);
   const Vector2d centroid(0.3, 0.3);
   constexpr double kInset = 0.01;
