@@ -35,11 +35,7 @@ RELAX_OPTS ?= --dynamic
 # texel) and damps the warp only where splitting cannot help; at 256² this gives
 # 1.15-3.1x the texel density at transitions of --no-refine (docs/remap.md).
 REMAP_OPTS ?=
-# Seams are blended only where the surface is smooth (at most 30° between the
-# faces), as Unity's seam stitching does: across a crease the two faces
-# differ in irradiance, and blending them raised soft_shadow's RMSE from
-# 0.063 to 0.145 lx (docs/benchmarks.md); at 30° it stays 0.063.
-COMPOSE_OPTS ?= --seam-max-angle 30
+COMPOSE_OPTS ?=
 
 COMMON := --quiet --threads $(THREADS)
 STAGE := $(ROOT)/scripts/stage $(OUT)

@@ -37,10 +37,12 @@ struct SeamEdge {
 struct SeamSearch {
   /// Vertices closer than this × the scene's bounding-box diagonal are one world point.
   double weld_tolerance = 1e-6;
-  /// Largest angle between the normals of the two triangles of a seam, degrees.
-  /// 180 blends every seam; a smaller value keeps hard creases (a box's
-  /// corners) as sharp as they were baked.
-  double max_crease_deg = 180.0;
+  /// Largest angle between the normals of the two triangles of a seam,
+  /// degrees; 180 blends every seam. By default only smooth seams are
+  /// blended, as Unity's seam stitching does: across a crease (a box's
+  /// corner) the two faces really differ in irradiance, and blending them
+  /// raised soft_shadow's RMSE from 0.063 to 0.145 lx (at 30°: 0.063).
+  double max_crease_deg = 30.0;
 };
 
 /// The seams of the receivers of `scene` (meshes with lightmap UVs). Only

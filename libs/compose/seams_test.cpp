@@ -24,7 +24,7 @@ using fixture::surface_mismatch;
 
 TEST(FindSeams, EveryEdgeOfAFaceChartedCubeIsASeamAndNoDiagonalIs) {
   const UnwrappedCube cube = unwrapped_cube();
-  const std::vector<SeamEdge> seams = find_seams(cube.scene);
+  const std::vector<SeamEdge> seams = find_seams(cube.scene, fixture::every_seam());
   ASSERT_EQ(seams.size(), 12u);
   const scene::Mesh& mesh = cube.scene.meshes[0];
   const scene::MatrixX3d world = scene::world_positions(mesh);
@@ -45,9 +45,9 @@ TEST(FindSeams, SharedUvsAreNoSeamAndNearCoincidentVerticesWeld) {
   UnwrappedCube cube = unwrapped_cube();
   scene::Mesh& mesh = cube.scene.meshes[0];
   mesh.V(5, 0) += 1e-9;  // below the weld tolerance (1e-6 of the diagonal)
-  EXPECT_EQ(find_seams(cube.scene).size(), 12u);
+  EXPECT_EQ(find_seams(cube.scene, fixture::every_seam()).size(), 12u);
   mesh.V(5, 0) += 1e-3;  // now a crack: the edges at vertex 5 no longer meet their partners
-  EXPECT_LT(find_seams(cube.scene).size(), 12u);
+  EXPECT_LT(find_seams(cube.scene, fixture::every_seam()).size(), 12u);
 
   scene::Scene quad;  // two triangles sharing an edge and its UVs
   scene::Mesh q;
@@ -74,11 +74,12 @@ TEST(FindSeams, MaxCreaseAngleKeepsTheCubesRightAngledEdgesApart) {
   const UnwrappedCube cube = unwrapped_cube();
   EXPECT_EQ(find_seams(cube.scene, SeamSearch{1e-6, 89.0}).size(), 0u);
   EXPECT_EQ(find_seams(cube.scene, SeamSearch{1e-6, 91.0}).size(), 12u);
+  EXPECT_EQ(find_seams(cube.scene).size(), 0u);  // the default blends smooth seams only
 }
 
 TEST(BlendSeams, SeamsOfTheCubeVanishOnTheSurface) {
   const UnwrappedCube cube = unwrapped_cube();
-  const std::vector<SeamEdge> seams = find_seams(cube.scene);
+  const std::vector<SeamEdge> seams = find_seams(cube.scene, fixture::every_seam());
   const Image map = dilate(cube_lightmap(cube), kGutter);
   const double before = seam_mismatch(map, seams);
   ASSERT_GT(before, 1.0);  // the face offsets differ by 0.5 to 5
@@ -96,7 +97,7 @@ TEST(BlendSeams, SeamsOfTheCubeVanishOnTheSurface) {
 
 TEST(BlendSeams, OnlyTexelsUnderTheSeamFootprintsChange) {
   const UnwrappedCube cube = unwrapped_cube();
-  const std::vector<SeamEdge> seams = find_seams(cube.scene);
+  const std::vector<SeamEdge> seams = find_seams(cube.scene, fixture::every_seam());
   const Image map = dilate(cube_lightmap(cube), kGutter);
   const SeamBlend blend = blend_seams(map, seams);
   std::size_t changed = 0;
@@ -117,7 +118,7 @@ TEST(BlendSeams, OnlyTexelsUnderTheSeamFootprintsChange) {
 
 TEST(BlendSeams, SameResultTwice) {
   const UnwrappedCube cube = unwrapped_cube();
-  const std::vector<SeamEdge> seams = find_seams(cube.scene);
+  const std::vector<SeamEdge> seams = find_seams(cube.scene, fixture::every_seam());
   const Image map = dilate(cube_lightmap(cube), kGutter);
   EXPECT_EQ(blend_seams(map, seams).image.channels[1].texels, blend_seams(map, seams).image.channels[1].texels);
 }

@@ -27,6 +27,14 @@ struct UnwrappedCube {
   std::array<Eigen::Vector3d, 6> origin, s_axis, t_axis;  // face f: origin + s·s_axis + t·t_axis
 };
 
+/// A seam search that takes every seam: the cube's are all 90° creases,
+/// which the default (smooth seams only) leaves alone.
+inline SeamSearch every_seam() {
+  SeamSearch search;
+  search.max_crease_deg = 180.0;
+  return search;
+}
+
 inline constexpr int kWidth = 48, kHeight = 48, kCell = 16, kGutter = 2;
 
 inline Eigen::Vector2d chart_uv(int face, double s, double t) {

@@ -20,6 +20,8 @@ using test::expect_one_line_error;
 using test::run;
 
 constexpr int kSize = 12;
+// The cube's seams are all 90° creases, which compose leaves alone by default.
+const std::string kEverySeam = " --seam-max-angle 180";
 
 // A 12×12 layer: a chart in columns and rows 3..8, `value` (+ x/10 in R) there, gutter black.
 Image layer_image(float value, int size = kSize) {
@@ -117,11 +119,11 @@ TEST(ComposeCli, SeamsOfAnUnwrappedCubeVanishAndDilationDefaultsToTheScenePaddin
   const std::string& d = files.direct;
   const fs::path plain = dir / "plain.exr", blended = dir / "blended.exr";
   ASSERT_EQ(run("compose", "--direct " + d + " -o " + quoted(plain)).exit_code, 0);
-  const test::ToolRun r = run("compose", "--direct " + d + " --seams " + gltf + " -o " + quoted(blended));
+  const test::ToolRun r = run("compose", "--direct " + d + " --seams " + gltf + kEverySeam + " -o " + quoted(blended));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
 
-  const std::vector<compose::SeamEdge> seams = compose::find_seams(scene::read_scene(gltf));
+  const std::vector<compose::SeamEdge> seams = compose::find_seams(scene::read_scene(gltf), compose::fixture::every_seam());
   ASSERT_EQ(seams.size(), 12u);
   const exr::ExrFile file = exr::read_exr(blended.string());
   EXPECT_EQ(file.attributes.at("compose:dilate"), "4");
@@ -174,13 +176,13 @@ TEST(ComposeCli, SeamsOfTheShippedCubeUnwrappedByUnwrapVanish) {
                                             " --resolution 64 --padding 3");
   ASSERT_EQ(u.exit_code, 0) << u.err;
   const scene::Scene scene = scene::read_scene(atlas);
-  const std::vector<compose::SeamEdge> seams = compose::find_seams(scene);
+  const std::vector<compose::SeamEdge> seams = compose::find_seams(scene, compose::fixture::every_seam());
   // Six squares cannot unfold into one chart with fewer than 7 cut edges (12 edges − 5 of a face spanning tree).
   ASSERT_GE(seams.size(), 7u);
   const std::string d = write_layer(dir, "direct", layer_on_layout(scene, 64));
   const fs::path plain = dir / "plain.exr", blended = dir / "blended.exr";
   ASSERT_EQ(run("compose", "--direct " + d + " --pixel-type float -o " + quoted(plain)).exit_code, 0);
-  const test::ToolRun r = run("compose", "--direct " + d + " --seams " + atlas + " --pixel-type float -o " + quoted(blended));
+  const test::ToolRun r = run("compose", "--direct " + d + " --seams " + atlas + kEverySeam + " --pixel-type float -o " + quoted(blended));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const exr::ExrFile file = exr::read_exr(blended.string());
@@ -202,7 +204,7 @@ TEST(ComposeCli, SameBytesAtAnyThreadCount) {
   const CubeFiles files = write_cube(dir, 2);
   const std::string& gltf = files.gltf;
   const std::string& d = files.direct;
-  const std::string common = "--direct " + d + " --seams " + gltf + " --filter bilinear --dilate 3 --pixel-type float";
+  const std::string common = "--direct " + d + " --seams " + gltf + kEverySeam + " --filter bilinear --dilate 3 --pixel-type float";
   ASSERT_EQ(run("compose", common + " --threads 1 -o " + quoted(dir / "one.exr")).exit_code, 0);
   ASSERT_EQ(run("compose", common + " --threads 2 -o " + quoted(dir / "two.exr")).exit_code, 0);
   EXPECT_EQ(test::slurp(dir / "one.exr"), test::slurp(dir / "two.exr"));
@@ -215,7 +217,7 @@ TEST(ComposeCli, SceneOutReferencesTheFinalLightmapRelativeToTheScene) {
   const std::string& gltf = files.gltf;
   const std::string& d = files.direct;
   fs::create_directories(dir / "maps");
-  const test::ToolRun result = run("compose", "--direct " + d + " --seams " + gltf + " -o " + quoted(dir / "maps" / "final.exr") +
+  const test::ToolRun result = run("compose", "--direct " + d + " --seams " + gltf + kEverySeam + " -o " + quoted(dir / "maps" / "final.exr") +
                                             " --png " + quoted(dir / "maps" / "final.png") + " --scene-out " +
                                             quoted(dir / "final.gltf"));
   ASSERT_EQ(result.exit_code, 0) << result.err;
