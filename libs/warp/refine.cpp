@@ -1,6 +1,7 @@
 #include "warp/refine.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -73,6 +74,68 @@ scene::Mesh rebuilt(const scene::Mesh& source, const scene::TriMesh& m,
     for (auto& [name, values] : out.other_attributes) values.row(r) = source.other_attributes.at(name).row(s);
   }
   return out;
+}
+
+// A yes/no answer per edge or face, remembered with the vertices it was
+// computed from. Vertices never move, so an edge or face whose vertices are
+// those of the last round has the same answer; OpenMesh gives one half of a
+// split edge or face the old handle, hence the key check. Each index is
+// touched by one thread only.
+template <int N>
+class Memo {
+ public:
+  using Key = std::array<int, N>;
+  void resize(std::size_t n) {
+    key_.resize(n, unknown());
+    answer_.resize(n, 0);
+  }
+  template <class Compute>
+  bool get(std::size_t i, const Key& key, Compute&& compute) {
+    if (key_[i] != key) {
+      key_[i] = key;
+      answer_[i] = compute() ? 1 : 0;
+    }
+    return answer_[i] != 0;
+  }
+
+ private:
+  static Key unknown() {
+    Key k;
+    k.fill(-1);
+    return k;
+  }
+  std::vector<Key> key_;
+  std::vector<char> answer_;
+};
+
+// Longest-edge closure (Rivara): every triangle with a marked edge gets its
+// longest edge marked too, so triangles are always halved across their
+// longest side and never turn into slivers. A work list of the triangles
+// next to a newly marked edge reaches the same (least) closure as sweeping
+// all triangles until nothing changes.
+void close_over_longest_edges(const scene::TriMesh& m, const std::vector<int>& longest, std::vector<char>& split) {
+  auto needs_longest = [&](int f) {
+    if (split[std::size_t(longest[std::size_t(f)])]) return false;
+    for (const auto h : m.fh_range(m.face_handle(f))) {
+      if (split[std::size_t(m.edge_handle(h).idx())]) return true;
+    }
+    return false;
+  };
+  std::vector<int> pending;
+  for (int f = 0; f < int(longest.size()); ++f) {
+    if (needs_longest(f)) pending.push_back(f);
+  }
+  while (!pending.empty()) {
+    const int f = pending.back();
+    pending.pop_back();
+    if (split[std::size_t(longest[std::size_t(f)])]) continue;
+    const auto e = m.edge_handle(longest[std::size_t(f)]);
+    split[std::size_t(e.idx())] = 1;
+    for (int side = 0; side < 2; ++side) {
+      const auto g = m.face_handle(m.halfedge_handle(e, side));
+      if (g.is_valid() && needs_longest(g.idx())) pending.push_back(g.idx());
+    }
+  }
 }
 
 }  // namespace
@@ -148,6 +211,8 @@ RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, cons
   for (int f : forced) {
     for (const auto h : m.fh_range(m.face_handle(f))) forced_edges[std::size_t(m.edge_handle(h).idx())] = 1;
   }
+  Memo<2> departs;  // edge: the warp departs from it by more than the tolerance
+  Memo<3> bends;    // face: is_bent
   for (int round = 0; round < options.max_rounds && m.n_faces() < options.max_triangles; ++round) {
     // Texel-space length of every edge, and the longest edge of every face.
     std::vector<double> length(m.n_edges());
@@ -157,14 +222,18 @@ RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, cons
     });
     std::vector<char> split = round == 0 ? forced_edges : std::vector<char>(m.n_edges(), 0);
     std::vector<char> bent(m.n_faces(), 0);
+    departs.resize(m.n_edges());
+    bends.resize(m.n_faces());
     tbb::parallel_for(std::size_t(0), m.n_edges(), [&](std::size_t e) {
       if (length[e] < options.min_edge_texels) {
         split[e] = 0;
         return;
       }
       const auto h = m.halfedge_handle(m.edge_handle(int(e)), 0);
-      split[e] |= edge_departure(warp, texcoord(m, m.from_vertex_handle(h)), texcoord(m, m.to_vertex_handle(h))) >
-                 options.tolerance;
+      const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+      split[e] |= departs.get(e, {a.idx(), b.idx()}, [&] {
+        return edge_departure(warp, texcoord(m, a), texcoord(m, b)) > options.tolerance;
+      });
     });
     std::vector<int> longest(m.n_faces());
     tbb::parallel_for(std::size_t(0), m.n_faces(), [&](std::size_t f) {
@@ -182,30 +251,18 @@ RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, cons
     tbb::parallel_for(std::size_t(0), m.n_faces(), [&](std::size_t f) {
       const auto e = std::size_t(longest[f]);
       if (split[e] || length[e] < options.min_edge_texels) return;
-      Vec2 p[3];
+      Memo<3>::Key corners;
       int k = 0;
-      for (const auto v : m.fv_range(m.face_handle(int(f)))) p[k++] = texcoord(m, v);
-      if (is_bent(warp, p[0], p[1], p[2], options.tolerance)) bent[f] = 1;
+      for (const auto v : m.fv_range(m.face_handle(int(f)))) corners[std::size_t(k++)] = v.idx();
+      bent[f] = bends.get(f, corners, [&] {
+        auto p = [&](int c) { return texcoord(m, m.vertex_handle(corners[std::size_t(c)])); };
+        return is_bent(warp, p(0), p(1), p(2), options.tolerance);
+      });
     });
     for (std::size_t f = 0; f < bent.size(); ++f) {
       if (bent[f]) split[std::size_t(longest[f])] = 1;
     }
-    // Longest-edge closure (Rivara): a triangle with a marked edge has its
-    // longest marked too, and the longest are split first, so triangles are
-    // always halved across their longest side and never turn into slivers.
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (std::size_t f = 0; f < longest.size(); ++f) {
-        if (split[std::size_t(longest[f])]) continue;
-        for (const auto h : m.fh_range(m.face_handle(int(f)))) {
-          if (split[std::size_t(m.edge_handle(h).idx())]) {
-            split[std::size_t(longest[f])] = 1;
-            changed = true;
-            break;
-          }
-        }
-      }
-    }
+    close_over_longest_edges(m, longest, split);
     std::vector<int> order;
     for (std::size_t e = 0; e < split.size(); ++e) {
       if (split[e]) order.push_back(int(e));
