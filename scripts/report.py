@@ -5,7 +5,9 @@ Gathers one pipeline run into a single JSON document on standard output:
 every stage's command, time and peak memory (OUTDIR/.stages), the tools' own
 reports (atlas-report.json, remap*-report.json), and an `evaluate` run that
 compares the adaptive layout with the standard one on the same surface
-points (error and texel density at shadow edges and elsewhere).
+points (error and texel density at shadow edges and elsewhere), each direct
+bake scored after compose's gutter fill (OUTDIR/filled-*.exr), as a GPU
+would read it.
 With --table, prints the short human-readable summary instead (the demo's).
 """
 import json
@@ -31,10 +33,19 @@ def tool_reports(out):
     return reports
 
 
+def gutter_filled(out, bin_dir, lightmap):
+    """The direct bake after compose's gutter fill, in float. A raw bake holds 0 in its gutter, and the
+    bilinear lookup of a point within half a texel of a chart border would blend it in."""
+    result = out / f"filled-{pathlib.Path(lightmap).name}"
+    subprocess.run([str(bin_dir / "compose"), "--direct", str(lightmap), "--pixel-type", "float",
+                    "-o", str(result), "--quiet"], check=True)
+    return result
+
+
 def evaluation(out, bin_dir, scene, final_layout, final_lightmap, points):
     result = out / "evaluate.json"
-    subprocess.run([str(bin_dir / "evaluate"), scene, final_layout, final_lightmap,
-                    "--compare", str(out / "atlas.gltf"), str(out / "pass0.exr"),
+    subprocess.run([str(bin_dir / "evaluate"), scene, final_layout, str(gutter_filled(out, bin_dir, final_lightmap)),
+                    "--compare", str(out / "atlas.gltf"), str(gutter_filled(out, bin_dir, out / "pass0.exr")),
                     "--points", str(points), "--json", str(result), "--quiet"],
                    check=True, stdout=subprocess.DEVNULL)
     return load_json(result)
