@@ -6,4 +6,7 @@ foreach(tool unwrap bake wavelet relax remap compose evaluate preview pipeline)
 endforeach()
 add_subdirectory(fuzz)
 add_subdirectory(stress)
-add_subdirectory(memcheck)
+# valgrind cannot run an ASan build (and ASan covers what memcheck would there).
+if(NOT LM_SANITIZE)
+  add_subdirectory(memcheck)
+endif()
