@@ -6,7 +6,7 @@ foreach(tool unwrap bake wavelet relax remap compose evaluate preview pipeline)
 endforeach()
 add_subdirectory(fuzz)
 add_subdirectory(stress)
-# valgrind cannot run an ASan build (and ASan covers what memcheck would there).
+# valgrind cannot run an ASan build; the plain build runs the memcheck chain.
 if(NOT LM_SANITIZE)
   add_subdirectory(memcheck)
 endif()
