@@ -163,18 +163,6 @@ BakeStats bake_tile(const BakeScene& scene, const TexelCover& cover, const BakeO
   return stats;
 }
 
-// A black lightmap, its channels allocated in parallel: their first touch
-// (page faults, ~3 ms per MiB on this suite's VMs: 50 ms at 1024²) would
-// otherwise be a serial phase of the bake.
-Image blank_lightmap(int width, int height) {
-  Image image(width, height, {});
-  image.channels.resize(lightmap_channels().size());
-  tbb::parallel_for(std::size_t(0), image.channels.size(), [&](std::size_t c) {
-    image.channels[c] = {lightmap_channels()[c], std::vector<float>(image.texel_count(), 0.0f)};
-  });
-  return image;
-}
-
 }  // namespace
 
 void BakeStats::add(const BakeStats& o) {
@@ -217,7 +205,7 @@ BakeResult bake(const BakeScene& scene, const BakeOptions& options, const std::s
   const int W = options.resolution, H = options.resolution;
   const TexelCover cover = rasterize(scene.geometry, W, H);
   BakeResult result;
-  result.lightmap = blank_lightmap(W, H);
+  result.lightmap = Image(W, H, lightmap_channels());
   const int tiles_x = (W + options.tile_size - 1) / options.tile_size;
   const int tiles_y = (H + options.tile_size - 1) / options.tile_size;
   std::vector<BakeStats> tile_stats(std::size_t(tiles_x) * std::size_t(tiles_y));

@@ -29,8 +29,8 @@ void check_channels(const Layer& layer) {
 }
 
 void check_coverage(const Layer& reference, const Layer& layer) {
-  const std::vector<float>& a = reference.image.channel("A").texels;
-  const std::vector<float>& b = layer.image.channel("A").texels;
+  const Texels<float>& a = reference.image.channel("A").texels;
+  const Texels<float>& b = layer.image.channel("A").texels;
   std::size_t differing = 0, first = 0;
   for (std::size_t i = 0; i < a.size(); ++i)
     if ((a[i] > 0.5f) != (b[i] > 0.5f) && differing++ == 0) first = i;
@@ -115,7 +115,7 @@ Image combine_layers(const std::vector<Layer>& layers, const Expression& express
       }
   });
   for (int c = 0; c < 3; ++c) {
-    const std::vector<float>& t = out.channels[std::size_t(c)].texels;
+    const Texels<float>& t = out.channels[std::size_t(c)].texels;
     const std::size_t bad = std::size_t(std::count_if(t.begin(), t.end(), [](float v) { return !std::isfinite(v); }));
     if (bad > 0)
       throw Error("--expr", "\"" + expression.text() + "\" overflows to infinity at " + std::to_string(bad) + " texels");

@@ -88,14 +88,14 @@ TEST(MakeLayer, TakesPlainOrLayerPrefixedChannels) {
   const Layer from_plain = make_layer("direct", "d.exr", plain);
   ASSERT_EQ(from_plain.image.channels.size(), 4u);
   EXPECT_EQ(from_plain.image.channels[1].name, "G");
-  EXPECT_EQ(from_plain.image.channels[1].texels, (std::vector<float>{1, 2}));
+  EXPECT_EQ(from_plain.image.channels[1].texels, (Texels<float>{1, 2}));
 
   Image layered(2, 1, {"A", "ao.B", "ao.G", "ao.R", "direct.R"}, 0.0f);
   layered.channel("ao.R").texels = {0.5f, 0.25f};
   layered.channel("A").texels = {1, 0};
   const Layer ao = make_layer("ao", "m.exr", layered);
-  EXPECT_EQ(ao.image.channels[0].texels, (std::vector<float>{0.5f, 0.25f}));
-  EXPECT_EQ(ao.image.channels[3].texels, (std::vector<float>{1, 0}));
+  EXPECT_EQ(ao.image.channels[0].texels, (Texels<float>{0.5f, 0.25f}));
+  EXPECT_EQ(ao.image.channels[3].texels, (Texels<float>{1, 0}));
   try {
     make_layer("direct", "m.exr", layered);
     ADD_FAILURE() << "no direct.G: expected an error";

@@ -110,7 +110,7 @@ std::vector<Sample> seam_samples(const Image& image, const std::vector<SeamEdge>
   return samples;
 }
 
-double residual(const Sample& sample, const std::vector<float>& x) {
+double residual(const Sample& sample, const Texels<float>& x) {
   double r = 0.0;
   for (int k = 0; k < sample.count; ++k) r += sample.weight[std::size_t(k)] * x[sample.texel[std::size_t(k)]];
   return r;
@@ -191,7 +191,7 @@ double seam_mismatch(const Image& lightmap, const std::vector<SeamEdge>& seams, 
 SeamBlend blend_seams(const Image& lightmap, const std::vector<SeamEdge>& seams, const SeamOptions& options) {
   SeamBlend result{lightmap, {}};
   const std::vector<Sample> samples = seam_samples(lightmap, seams, options.step_texels);
-  const std::vector<float>& alpha = lightmap.channel("A").texels;
+  const Texels<float>& alpha = lightmap.channel("A").texels;
   const int a = lightmap.channel_index("A");
 
   // The unknowns: every texel of a footprint.
@@ -223,7 +223,7 @@ SeamBlend blend_seams(const Image& lightmap, const std::vector<SeamEdge>& seams,
 
   for (std::size_t c = 0; c < lightmap.channels.size(); ++c) {
     if (int(c) == a) continue;
-    std::vector<float>& x = result.image.channels[c].texels;
+    Texels<float>& x = result.image.channels[c].texels;
     Eigen::VectorXd x0(Eigen::Index(texels.size()));
     for (std::size_t i = 0; i < texels.size(); ++i) x0[Eigen::Index(i)] = x[texels[i]];
     const Eigen::VectorXd r0 = C * x0;

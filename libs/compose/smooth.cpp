@@ -15,7 +15,7 @@ std::string filter_name(Filter filter) {
 }
 
 Image smooth(const Image& lightmap, Filter filter) {
-  const std::vector<float>& alpha = lightmap.channel("A").texels;
+  const Texels<float>& alpha = lightmap.channel("A").texels;
   if (filter == Filter::None) return lightmap;
   // Separable 1D taps; the 2D weight of (dx, dy) is taps[dx+1] * taps[dy+1].
   const double centre = filter == Filter::Box ? 1.0 : 2.0;

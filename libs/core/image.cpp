@@ -25,7 +25,12 @@ const Channel& Image::channel(std::string_view name) const {
 }
 
 Channel& Image::add_channel(const std::string& name, float fill) {
-  channels.push_back({name, std::vector<float>(texel_count(), fill)});
+  channels.push_back({name, filled_texels(texel_count(), fill)});
+  return channels.back();
+}
+
+Channel& Image::add_unwritten_channel(const std::string& name) {
+  channels.push_back({name, unwritten_texels<float>(texel_count())});
   return channels.back();
 }
 

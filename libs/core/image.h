@@ -8,11 +8,13 @@
 #include <string_view>
 #include <vector>
 
+#include "core/texels.h"
+
 namespace lm {
 
 struct Channel {
   std::string name;          ///< EXR channel name, e.g. "R" or "direct.R"
-  std::vector<float> texels;  ///< width × height values, row-major
+  Texels<float> texels;       ///< width × height values, row-major (core/texels.h)
 };
 
 struct Image {
@@ -21,7 +23,8 @@ struct Image {
   std::vector<Channel> channels;
 
   Image() = default;
-  /// A width × height image whose channels are all `fill`.
+  /// A width × height image whose channels are all `fill`, written in
+  /// parallel (core/texels.h: each thread first-touches its own pages).
   Image(int width, int height, const std::vector<std::string>& names, float fill = 0.0f);
 
   /// Index of the named channel, or -1 when it is absent.
@@ -30,8 +33,12 @@ struct Image {
   /// The named channel; throws lm::Error when it is absent.
   Channel& channel(std::string_view name);
   const Channel& channel(std::string_view name) const;
-  /// Adds a channel filled with `fill` and returns it.
+  /// Adds a channel filled with `fill` (in parallel) and returns it.
   Channel& add_channel(const std::string& name, float fill = 0.0f);
+  /// Adds a channel whose texels are left unwritten and returns it: only for
+  /// a caller that writes every texel before anything reads one, whose first
+  /// write then also faults the pages in, on the threads that write.
+  Channel& add_unwritten_channel(const std::string& name);
 
   std::size_t texel_count() const { return std::size_t(width) * std::size_t(height); }
   std::size_t offset(int x, int y) const { return std::size_t(y) * std::size_t(width) + std::size_t(x); }

@@ -79,7 +79,7 @@ TEST(Exr, DataWindowAwayFromTheOriginIsRead) {
   }
   const Image image = read_exr(path).image;
   ASSERT_EQ(image.width, 2);
-  EXPECT_EQ(image.channel("R").texels, std::vector<float>({1, 2, 3, 4}));
+  EXPECT_EQ(image.channel("R").texels, Texels<float>({1, 2, 3, 4}));
 }
 
 TEST(Exr, MissingFileIsAnErrorNamingIt) {

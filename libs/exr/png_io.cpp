@@ -83,7 +83,7 @@ Image read_png(const std::string& path) {
 Image srgb_picture(const Image& linear, double scale) {
   Image picture(linear.width, linear.height, {"R", "G", "B"});
   for (Channel& out : picture.channels) {
-    const std::vector<float>& in = linear.channel(out.name).texels;
+    const Texels<float>& in = linear.channel(out.name).texels;
     for (std::size_t i = 0; i < in.size(); ++i) out.texels[i] = srgb_encode(float(in[i] * scale));
   }
   return picture;

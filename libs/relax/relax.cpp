@@ -153,7 +153,7 @@ Gradient gradient_from_image(const Image& image, const std::string& path) {
   const char* names[4] = {"R", "G", "B", "A"};
   std::vector<float>* out[4] = {&g.north, &g.east, &g.south, &g.west};
   for (int k = 0; k < 4; ++k) {
-    const std::vector<float>& t = image.channel(names[k]).texels;
+    const Texels<float>& t = image.channel(names[k]).texels;
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(t[i]))
         throw Error(path, std::string("channel ") + names[k] + " is not finite at texel (" + std::to_string(i % std::size_t(g.width)) + ", " + std::to_string(i / std::size_t(g.width)) + ")");
@@ -162,9 +162,9 @@ Gradient gradient_from_image(const Image& image, const std::string& path) {
       if (t[i] > 1.0f)
         throw Error(path, std::string("energy above 1 in channel ") + names[k] + " at texel (" + std::to_string(i % std::size_t(g.width)) + ", " + std::to_string(i / std::size_t(g.width)) + ")");
     }
-    *out[k] = t;
+    out[k]->assign(t.begin(), t.end());
   }
-  const std::vector<float>& mask = image.channel("mask").texels;
+  const Texels<float>& mask = image.channel("mask").texels;
   g.chart.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(mask[i]) || mask[i] < 0.0f || mask[i] > 1.0f)

@@ -6,11 +6,11 @@ namespace lm::wavelet {
 namespace {
 
 // Per-texel energy (max of N, E, S, W) of chart texels; gutters get 0.
-std::vector<float> texel_energy(const Image& lightmap, const GradientOptions& options, std::size_t& chart_texels) {
+Texels<float> texel_energy(const Image& lightmap, const GradientOptions& options, std::size_t& chart_texels) {
   const Gradient g = gradient(lightmap, options);
   const Image& img = g.image;
-  const std::vector<float>& mask = img.channel("mask").texels;
-  std::vector<float> energy(img.texel_count(), 0.0f);
+  const Texels<float>& mask = img.channel("mask").texels;
+  Texels<float> energy = filled_texels(img.texel_count(), 0.0f);
   chart_texels = 0;
   for (std::size_t i = 0; i < energy.size(); ++i) {
     if (mask[i] == 0.0f) continue;
@@ -21,7 +21,7 @@ std::vector<float> texel_energy(const Image& lightmap, const GradientOptions& op
   return energy;
 }
 
-GradientStatistics statistics(const std::vector<float>& energy, std::size_t chart_texels) {
+GradientStatistics statistics(const Texels<float>& energy, std::size_t chart_texels) {
   GradientStatistics s;
   s.chart_texels = chart_texels;
   double sum = 0.0;
@@ -31,7 +31,7 @@ GradientStatistics statistics(const std::vector<float>& energy, std::size_t char
   return s;
 }
 
-std::size_t count_at_least(const std::vector<float>& energy, double threshold) {
+std::size_t count_at_least(const Texels<float>& energy, double threshold) {
   if (threshold <= 0.0) return 0;
   return std::size_t(std::count_if(energy.begin(), energy.end(), [&](float e) { return e >= threshold; }));
 }
@@ -42,8 +42,8 @@ Comparison compare_gradients(const Image& a, const Image& b, GradientOptions opt
   options.normalize = false;
   Comparison result;
   std::size_t chart_a = 0, chart_b = 0;
-  const std::vector<float> ea = texel_energy(a, options, chart_a);
-  const std::vector<float> eb = texel_energy(b, options, chart_b);
+  const Texels<float> ea = texel_energy(a, options, chart_a);
+  const Texels<float> eb = texel_energy(b, options, chart_b);
   result.a = statistics(ea, chart_a);
   result.b = statistics(eb, chart_b);
   result.threshold = kTransitionShare * result.a.p99;

@@ -151,12 +151,12 @@ Image band_image(const Image& lightmap, Filter filter, Mode mode) {
     Plane<float> plane(0, 0);
     plane.width = lightmap.width;
     plane.height = lightmap.height;
-    const std::vector<float>& channel = lightmap.channel(name).texels;
+    const Texels<float>& channel = lightmap.channel(name).texels;
     plane.texels.assign(channel.begin(), channel.end());
     const Plane<float> packed = dwt2_packed(std::move(plane), filter, mode);
     for (int b = 0; b < 4; ++b) {
       const int x0 = (b & 1) ? mw : 0, y0 = (b & 2) ? mh : 0;
-      std::vector<float>& out = bands.channel(std::string(kBands[b]) + "." + name).texels;
+      Texels<float>& out = bands.channel(std::string(kBands[b]) + "." + name).texels;
       for (int y = 0; y < mh; ++y)
         std::copy_n(packed.texels.begin() + std::ptrdiff_t(y0 + y) * packed.width + x0, mw,
                     out.begin() + std::ptrdiff_t(y) * mw);

@@ -70,13 +70,13 @@ std::vector<test::PywtInput<T>> lightmap_inputs() {
   std::vector<test::PywtInput<T>> inputs;
   const Image real = exr::read_exr(kRealLightmap).image;
   for (const char* c : {"R", "G"}) {
-    const std::vector<float>& v = real.channel(c).texels;
+    const Texels<float>& v = real.channel(c).texels;
     inputs.push_back({std::vector<T>(v.begin(), v.end()), real.width, real.height});
   }
   for (auto [w, h] : {std::pair{64, 48}, {45, 31}}) {
     const Image lightmap = test::synthetic_lightmap(w, h, 3.0f);
     for (const char* c : {"R", "B"}) {
-      const std::vector<float>& v = lightmap.channel(c).texels;
+      const Texels<float>& v = lightmap.channel(c).texels;
       inputs.push_back({std::vector<T>(v.begin(), v.end()), w, h});
     }
   }

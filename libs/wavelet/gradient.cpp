@@ -13,7 +13,6 @@
 
 #include "core/error.h"
 #include "wavelet/line_transform.h"
-#include "wavelet/storage.h"
 
 namespace lm::wavelet {
 namespace {
@@ -239,11 +238,10 @@ Gradient gradient(const Image& lightmap, const GradientOptions& options) {
   for (const char* name : {"R", "G", "B"})
     if (!lightmap.has_channel(name)) throw Error(std::string("lightmap has no ") + name + " channel");
   Gradient result;
-  result.image.width = width;
-  result.image.height = height;
-  for (const char* name : {"R", "G", "B", "A", "mask"})
-    result.image.channels.push_back({name, detail::image_buffer<float>(lightmap.texel_count())});
+  // Gutter texels keep the 0 of R, G, B, A; the mask is written whole (below).
+  result.image = Image(width, height, {"R", "G", "B", "A"});
   Image& out = result.image;
+  out.add_unwritten_channel("mask");
   // The signal lives in the mask channel until the very end: no extra image-sized buffer.
   float* signal = out.channel("mask").texels.data();
   const float* r = lightmap.channel("R").texels.data();
@@ -270,7 +268,7 @@ Gradient gradient(const Image& lightmap, const GradientOptions& options) {
   } else {
     result.scale = 1.0;
   }
-  std::vector<float>& mask = out.channel("mask").texels;
+  Texels<float>& mask = out.channel("mask").texels;
   if (coverage)
     std::copy_n(coverage, texels, mask.begin());
   else
@@ -289,10 +287,10 @@ std::uint32_t float_bits(float v) {
 // Histogram of the positive values' bits: of the top 16 bits (top < 0), or of
 // the low 16 bits of those whose top 16 bits equal `top`. Per-thread counts are
 // summed at the end; integer sums do not depend on the order.
-std::vector<std::uint64_t> bit_histogram(const std::vector<const std::vector<float>*>& values, long top) {
+std::vector<std::uint64_t> bit_histogram(const std::vector<const Texels<float>*>& values, long top) {
   using Histogram = std::vector<std::uint64_t>;
   tbb::enumerable_thread_specific<Histogram> partial([] { return Histogram(1 << 16, 0); });
-  for (const std::vector<float>* channel : values)
+  for (const Texels<float>* channel : values)
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, channel->size(), 1 << 16),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         Histogram& h = partial.local();
@@ -314,7 +312,7 @@ std::vector<std::uint64_t> bit_histogram(const std::vector<const std::vector<flo
 
 }  // namespace
 
-float percentile_of_positive(const std::vector<const std::vector<float>*>& values, double percentile) {
+float percentile_of_positive(const std::vector<const Texels<float>*>& values, double percentile) {
   // Positive floats order like their bit patterns: a two-pass radix select on
   // the high then the low 16 bits finds the exact rank in O(n), without a copy.
   const std::vector<std::uint64_t> high = bit_histogram(values, -1);

@@ -80,6 +80,6 @@ std::vector<T> undecimated_detail(const std::vector<T>& x, Filter filter, Mode m
 
 /// The nearest-rank `percentile` (0, 100] of the positive values in `values`
 /// (exact, deterministic, without sorting a copy); 0 when none is positive.
-float percentile_of_positive(const std::vector<const std::vector<float>*>& values, double percentile);
+float percentile_of_positive(const std::vector<const Texels<float>*>& values, double percentile);
 
 }  // namespace lm::wavelet

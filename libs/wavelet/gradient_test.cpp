@@ -145,7 +145,7 @@ TEST(Gradient, FlatChartsNextToGuttersHaveNoBorderEnergy) {
 TEST(Gradient, GutterTexelsAreZeroAndTheMaskIsTheCoverage) {
   const Image lightmap = test::synthetic_lightmap(50, 40, 123.0f);
   const Gradient g = gradient(lightmap, GradientOptions{});
-  const std::vector<float>& a = lightmap.channel("A").texels;
+  const Texels<float>& a = lightmap.channel("A").texels;
   EXPECT_EQ(g.image.channel("mask").texels, a);
   float largest = 0.0f;
   for (std::size_t i = 0; i < a.size(); ++i)
@@ -166,7 +166,7 @@ TEST(Gradient, RealLightmapGuttersAreZeroAndTransposeSwapsDirections) {
   GradientOptions o;
   o.relative = true;
   const Gradient g = gradient(real, o), t = gradient(transposed(real), o);
-  const std::vector<float>& a = real.channel("A").texels;
+  const Texels<float>& a = real.channel("A").texels;
   std::size_t gutters = 0, lit = 0;
   for (int y = 0; y < real.height; ++y)
     for (int x = 0; x < real.width; ++x) {
@@ -291,7 +291,8 @@ TEST(Gradient, OutputDoesNotDependOnTheThreadCount) {
 }
 
 TEST(Gradient, PercentileIsTheNearestRankOfThePositiveValues) {
-  std::vector<float> values, positive;
+  Texels<float> values;
+  std::vector<float> positive;
   for (int i = 0; i < 1000; ++i) {
     const float v = i % 3 == 0 ? 0.0f : float(std::exp(20.0 * Rng(9, std::uint64_t(i)).uniform() - 10.0));
     values.push_back(v);
@@ -302,7 +303,7 @@ TEST(Gradient, PercentileIsTheNearestRankOfThePositiveValues) {
     const std::size_t rank = std::size_t(std::ceil(p / 100.0 * double(positive.size()))) - 1;
     EXPECT_EQ(percentile_of_positive({&values}, p), positive[rank]) << p;
   }
-  const std::vector<float> zeros(10, 0.0f);
+  const Texels<float> zeros = filled_texels(10, 0.0f);
   EXPECT_EQ(percentile_of_positive({&zeros}, 99.0), 0.0f);
 }
 

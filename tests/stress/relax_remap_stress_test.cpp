@@ -48,7 +48,7 @@ class StressAtlas : public ::testing::Test {
 
   static inline fs::path dir_;
   static inline int resolution_ = 0;
-  static inline std::vector<float> mask_;
+  static inline lm::Texels<float> mask_;
 };
 
 struct GradientPattern {
@@ -83,7 +83,7 @@ const std::vector<GradientPattern>& gradient_patterns() {
 }
 
 // The gradient EXR of a pattern on the atlas's charts (0 in the gutters, by convention).
-void write_gradient(const fs::path& path, const GradientPattern& pattern, int n, const std::vector<float>& mask) {
+void write_gradient(const fs::path& path, const GradientPattern& pattern, int n, const lm::Texels<float>& mask) {
   lm::Image gradient(n, n, {"R", "G", "B", "A", "mask"});
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
@@ -145,7 +145,7 @@ TEST_F(StressAtlas, NoiseOfManySeedsInTheLongForm) {
 // Warps for remap written directly: (n+1)² nodes, node (i, j) at (i/n, j/n) unwarped.
 struct Warp {
   int n;
-  std::vector<float> u, v;
+  lm::Texels<float> u, v;
   explicit Warp(int size) : n(size), u(std::size_t((n + 1) * (n + 1))), v(u.size()) {
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i <= n; ++i) {

@@ -28,7 +28,7 @@ inline Plane<float> bench_plane() {
     return plane;
   }
   const Image lightmap = test::synthetic_lightmap(side, side);
-  const std::vector<float>& r = lightmap.channel("R").texels;
+  const lm::Texels<float>& r = lightmap.channel("R").texels;
   plane.texels.assign(r.begin(), r.end());
   return plane;
 }

@@ -21,10 +21,10 @@ using lm::test::run;
 
 lm::Image gradient_image(const lm::relax::Gradient& g) {
   lm::Image image(g.width, g.height, {"R", "G", "B", "A", "mask"}, 0.0f);
-  image.channel("R").texels = g.north;
-  image.channel("G").texels = g.east;
-  image.channel("B").texels = g.south;
-  image.channel("A").texels = g.west;
+  image.channel("R").texels.assign(g.north.begin(), g.north.end());
+  image.channel("G").texels.assign(g.east.begin(), g.east.end());
+  image.channel("B").texels.assign(g.south.begin(), g.south.end());
+  image.channel("A").texels.assign(g.west.begin(), g.west.end());
   for (std::size_t c = 0; c < g.chart.size(); ++c) image.channel("mask").texels[c] = g.chart[c];
   return image;
 }
@@ -64,8 +64,8 @@ TEST(RelaxCli, OneThreadAndTwoThreadsWriteTheSameWarp) {
   ASSERT_EQ(run("relax", in + " -o " + b + " --threads 2").exit_code, 0);
   const lm::exr::ExrFile wa = lm::exr::read_exr(a), wb = lm::exr::read_exr(b);
   for (const char* c : {"u", "v"}) {
-    const std::vector<float>& ta = wa.image.channel(c).texels;
-    const std::vector<float>& tb = wb.image.channel(c).texels;
+    const lm::Texels<float>& ta = wa.image.channel(c).texels;
+    const lm::Texels<float>& tb = wb.image.channel(c).texels;
     ASSERT_EQ(ta.size(), tb.size());
     EXPECT_EQ(std::memcmp(ta.data(), tb.data(), ta.size() * sizeof(float)), 0) << c;
   }

@@ -68,8 +68,9 @@ void expect_cli_bands_match_pywt(const fs::path& dir, const std::string& in, con
   for (wavelet::Filter f : wavelet::all_filters())
     for (wavelet::Mode m : {wavelet::Mode::Periodization, wavelet::Mode::Symmetric})
       cases.emplace_back(wavelet::pywt_name(f), wavelet::mode_name(m));
-  const std::vector<float>& g = lightmap.channel("G").texels;
-  const auto reference = wavelet::test::pywt_dwt2<float>({{g, lightmap.width, lightmap.height}}, cases);
+  const lm::Texels<float>& g = lightmap.channel("G").texels;
+  const auto reference =
+      wavelet::test::pywt_dwt2<float>({{std::vector<float>(g.begin(), g.end()), lightmap.width, lightmap.height}}, cases);
   double scale = 0.0;
   for (float v : g) scale = std::max(scale, double(std::abs(v)));
   std::size_t k = 0;
