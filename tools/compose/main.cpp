@@ -25,6 +25,7 @@ struct Args {
   double exposure = 0.0;
   lm::compose::SeamOptions seam;
   lm::compose::SeamSearch search;
+  bool is_angle_given = false;  // --seam-max-angle on the command line
 };
 
 std::vector<lm::compose::Layer> read_layers(const Args& args) {
@@ -67,20 +68,28 @@ lm::scene::Scene read_layout(const Args& args, const lm::Image& image) {
   return scene;
 }
 
-// Blends the UV seams of `scene` in `image` and records what it did.
+// Blends the UV seams of `scene` in `image` and records what it did. The
+// pipeline passes its layout as --seams on every run, and a boxy scene has
+// only creases, which the default angle leaves alone: so "nothing to blend"
+// is news only when the angle was asked for.
 void blend_layout_seams(const Args& args, const lm::scene::Scene& scene, lm::Image& image,
                         lm::exr::Attributes& attributes) {
   const std::vector<lm::compose::SeamEdge> seams = lm::compose::find_seams(scene, args.search);
+  lm::compose::SeamSearch every_seam = args.search;
+  every_seam.max_crease_deg = 180.0;
+  const std::size_t creases = lm::compose::find_seams(scene, every_seam).size() - seams.size();
   const lm::compose::SeamBlend blend = lm::compose::blend_seams(image, seams, args.seam);
   image = blend.image;
   char mismatch[64];
   std::snprintf(mismatch, sizeof mismatch, "%.6g -> %.6g", blend.report.mismatch_before, blend.report.mismatch_after);
   attributes["compose:seam_edges"] = std::to_string(blend.report.edges);
+  attributes["compose:seam_creases"] = std::to_string(creases);
   attributes["compose:seam_mismatch"] = mismatch;
-  if (seams.empty()) {
+  if (seams.empty() && args.is_angle_given) {
     char angle[32];
     std::snprintf(angle, sizeof angle, "%g", args.search.max_crease_deg);
-    lm::cli::warn(args.seams + ": no UV seams between faces meeting at " + angle + "° or less (nothing to blend)");
+    lm::cli::warn(args.seams + ": no UV seams between faces meeting at " + angle + "° or less (" +
+                  std::to_string(creases) + " sharper ones left alone; nothing to blend)");
   }
 }
 
@@ -148,10 +157,10 @@ int main(int argc, char** argv) {
   app.add_option("--seam-iterations", args.seam.iterations, "Most conjugate-gradient iterations of the seam blend")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  app.add_option("--seam-max-angle", args.search.max_crease_deg,
-                 "Blend only seams whose two faces meet at most at this angle, degrees (180 = all)")
-      ->check(CLI::Range(0.0, 180.0))
-      ->capture_default_str();
+  auto* max_angle = app.add_option("--seam-max-angle", args.search.max_crease_deg,
+                                   "Blend only seams whose two faces meet at most at this angle, degrees (180 = all)")
+                        ->check(CLI::Range(0.0, 180.0))
+                        ->capture_default_str();
   app.add_option("--filter", args.filter, "Smoothing inside the charts")
       ->check(CLI::IsMember({"none", "bilinear", "box"}))
       ->capture_default_str();
@@ -168,6 +177,7 @@ int main(int argc, char** argv) {
   app.callback([&] {
     if (args.direct.empty() && args.indirect.empty() && args.ao.empty())
       throw CLI::ValidationError("give at least one layer: --direct, --indirect or --ao");
+    args.is_angle_given = max_angle->count() > 0;
   });
   return lm::cli::run_tool(app, argc, argv, [&] { run_compose(args); });
 }

@@ -139,6 +139,29 @@ TEST(ComposeCli, SeamsOfAnUnwrappedCubeVanishAndDilationDefaultsToTheScenePaddin
   EXPECT_LT(compose::fixture::surface_mismatch(rgb(file.image), seams, 97), 2e-3 + 2 * 12.0 / 2048);
 }
 
+// The pipeline passes its layout as --seams on every run: on a boxy scene the
+// default angle leaves every seam alone, which the header records and no
+// warning repeats; only an angle asked for and matching nothing warns.
+TEST(ComposeCli, CreasesLeftAloneWarnOnlyWhenTheAngleWasAskedFor) {
+  const fs::path dir = test::scratch_dir();
+  const CubeFiles files = write_cube(dir, 4);
+  const fs::path by_default = dir / "default.exr", asked = dir / "asked.exr";
+  const test::ToolRun quiet = run("compose", "--direct " + files.direct + " --seams " + files.gltf + " -o " + quoted(by_default));
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  const exr::ExrFile file = exr::read_exr(by_default.string());
+  EXPECT_EQ(file.attributes.at("compose:seam_edges"), "0");
+  EXPECT_EQ(file.attributes.at("compose:seam_creases"), "12");  // the cube's 12 edges, all 90°
+
+  const test::ToolRun warned =
+      run("compose", "--direct " + files.direct + " --seams " + files.gltf + " --seam-max-angle 45 -o " + quoted(asked));
+  ASSERT_EQ(warned.exit_code, 0) << warned.err;
+  EXPECT_EQ(warned.err, "compose: warning: " + files.gltf +
+                            ": no UV seams between faces meeting at 45° or less (12 sharper ones left alone; "
+                            "nothing to blend)\n");
+  EXPECT_EQ(exr::read_exr(asked.string()).attributes.at("compose:seam_creases"), "12");
+}
+
 // A direct layer baked by hand on `scene`'s lightmap UVs: every texel whose
 // centre lies in a triangle gets a smooth function of its world point plus a
 // jump that depends on the side of the cube (its normal), so every cube edge
