@@ -9,6 +9,7 @@
 
 #include "atlas/injectivity.h"
 #include "core/error.h"
+#include "scene/scene_io.h"
 
 namespace lm::atlas {
 namespace {
@@ -50,7 +51,10 @@ KeptCharts charts_from_uvs(const scene::Scene& scene, int mesh_index) {
   const scene::Mesh& mesh = scene.meshes[mesh_index];
   const bool has1 = mesh.UV1.rows() == mesh.V.rows() && mesh.V.rows() > 0;
   const bool has0 = mesh.UV0.rows() == mesh.V.rows() && mesh.V.rows() > 0;
-  if (!has1 && !has0) throw Error("mesh \"" + mesh.name + "\" has no TEXCOORD_1 or TEXCOORD_0 to keep");
+  const std::string lightmap_set = scene::lightmap_uv_name(scene);
+  if (!has1 && !has0)
+    throw Error("mesh \"" + mesh.name + "\" has no " +
+                (scene::has_single_uv_set(scene) ? lightmap_set : lightmap_set + " or TEXCOORD_0") + " to keep");
   const scene::MatrixX2d& UV = has1 ? mesh.UV1 : mesh.UV0;
   const scene::MatrixX3d P = scene::world_positions(mesh);
   const scene::MatrixX3i F = scene::world_faces(mesh);
@@ -98,7 +102,7 @@ KeptCharts charts_from_uvs(const scene::Scene& scene, int mesh_index) {
     c.corner_vertex.push_back({F(f, 0), F(f, 1), F(f, 2)});
     c.tri.push_back(t);
   }
-  const std::string where = "mesh \"" + mesh.name + "\": " + (has1 ? "TEXCOORD_1" : "TEXCOORD_0");
+  const std::string where = "mesh \"" + mesh.name + "\": " + (has1 ? lightmap_set : "TEXCOORD_0");
   for (ChartUV& c : out.charts) {
     check_authored(c, where);
     const double a2 = std::abs(c.uv_area()), a3 = c.surface_area();

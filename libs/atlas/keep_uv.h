@@ -17,7 +17,8 @@ struct KeptCharts {
 };
 
 /// Charts of the receiver mesh `scene.meshes[mesh]` from its UVs. Throws
-/// lm::Error when the mesh has neither TEXCOORD_1 nor TEXCOORD_0.
+/// lm::Error when the mesh has neither TEXCOORD_1 nor TEXCOORD_0; messages
+/// name the lightmap set as the file does (scene::lightmap_uv_name).
 KeptCharts charts_from_uvs(const scene::Scene& scene, int mesh);
 
 }  // namespace lm::atlas

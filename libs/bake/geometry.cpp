@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "scene/scene_io.h"
 
 namespace lm::bake {
 
@@ -19,17 +20,18 @@ std::string mesh_label(const lm::scene::Mesh& mesh, std::size_t index) {
   return "mesh \"" + (mesh.name.empty() ? std::to_string(index) : mesh.name) + "\"";
 }
 
-void check_mesh(const lm::scene::Mesh& mesh, std::size_t index, bool receiver, const std::string& path) {
+void check_mesh(const lm::scene::Mesh& mesh, std::size_t index, bool receiver, const std::string& uv_set,
+                const std::string& path) {
   if (!mesh.V.allFinite()) throw Error(path, mesh_label(mesh, index) + " has NaN or infinite positions");
   if (mesh.F.size() > 0 && (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= mesh.V.rows())) {
     throw Error(path, mesh_label(mesh, index) + " has triangle indices out of range");
   }
   if (!receiver || mesh.F.rows() == 0) return;
   if (!mesh.has_lightmap_uvs()) {
-    throw Error(path, mesh_label(mesh, index) + " has no lightmap UVs (TEXCOORD_1); run unwrap first");
+    throw Error(path, mesh_label(mesh, index) + " has no lightmap UVs (" + uv_set + "); run unwrap first");
   }
   if (!mesh.UV1.allFinite() || mesh.UV1.minCoeff() < 0.0 || mesh.UV1.maxCoeff() > 1.0) {
-    throw Error(path, mesh_label(mesh, index) + " has lightmap UVs (TEXCOORD_1) outside [0, 1]");
+    throw Error(path, mesh_label(mesh, index) + " has lightmap UVs (" + uv_set + ") outside [0, 1]");
   }
 }
 
@@ -38,7 +40,7 @@ void check_mesh(const lm::scene::Mesh& mesh, std::size_t index, bool receiver, c
 Geometry flatten_scene(const lm::scene::Scene& scene, const std::string& path) {
   for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
     const lm::scene::Mesh& mesh = scene.meshes[m];
-    check_mesh(mesh, m, !material_of(scene, mesh).is_emitter(), path);
+    check_mesh(mesh, m, !material_of(scene, mesh).is_emitter(), lm::scene::lightmap_uv_name(scene), path);
   }
   Geometry g;
   static_cast<lm::trace::WorldTriangles&>(g) = lm::trace::world_triangles(scene);

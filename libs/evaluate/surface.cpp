@@ -3,6 +3,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "scene/scene_io.h"
 
 namespace lm::evaluate {
 
@@ -16,7 +17,7 @@ Surface receiver_surface(const lm::scene::Scene& scene, const std::string& path,
       throw Error(path, label + " has triangle indices out of range");
     }
     if (with_uvs && (!mesh.has_lightmap_uvs() || !mesh.UV1.allFinite())) {
-      throw Error(path, label + " has no lightmap UVs (TEXCOORD_1)");
+      throw Error(path, label + " has no lightmap UVs (" + lm::scene::lightmap_uv_name(scene) + ")");
     }
   }
   lm::trace::WorldFilter receivers;

@@ -127,6 +127,20 @@ TEST_F(MeshIo, ObjQuadAndPentagonTriangulateAndUvSeamsSplitVertices) {
   EXPECT_NEAR(area, 0.6, 1e-6);
 }
 
+TEST_F(MeshIo, AnObjsOneUvSetIsTheLightmapSetNamedAsTheFileNamesIt) {
+  std::ofstream(dir / "quad.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nf 1/1 2/2 3/3\n";
+  const Scene obj = read_scene((dir / "quad.obj").string());
+  ASSERT_TRUE(obj.meshes[0].has_lightmap_uvs());  // vt is UV1 (CONVENTIONS.md), not the material's UV0
+  EXPECT_EQ(obj.meshes[0].UV0.rows(), 0);
+  EXPECT_TRUE(has_single_uv_set(obj));
+  EXPECT_EQ(lightmap_uv_name(obj), "texture coordinates");
+  write_scene((dir / "quad.GLTF").string(), obj);  // the extension's case does not matter
+  const Scene gltf = read_scene((dir / "quad.GLTF").string());
+  EXPECT_FALSE(has_single_uv_set(gltf));
+  EXPECT_EQ(lightmap_uv_name(gltf), "TEXCOORD_1");
+  EXPECT_EQ(lightmap_uv_name(Scene{}), "TEXCOORD_1");  // made in memory: written as glTF
+}
+
 TEST_F(MeshIo, BadMeshFilesThrowNamingTheFile) {
   const std::string missing = (dir / "missing.obj").string();
   EXPECT_THROW(

@@ -13,17 +13,34 @@ namespace {
 
 enum class Format { Gltf, Glb, OpenMesh };
 
-Format format_of(const std::string& path) {
-  if (path == "-") return Format::Glb;
+std::string lowercase_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+bool is_openmesh_extension(const std::string& ext) {
+  return ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl" || ext == ".om";
+}
+
+Format format_of(const std::string& path) {
+  if (path == "-") return Format::Glb;
+  const std::string ext = lowercase_extension(path);
   if (ext == ".gltf") return Format::Gltf;
   if (ext == ".glb") return Format::Glb;
-  if (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl" || ext == ".om") return Format::OpenMesh;
+  if (is_openmesh_extension(ext)) return Format::OpenMesh;
   throw Error(path, "unknown scene format \"" + ext + "\" (expected .gltf, .glb, .obj, .ply, .off, .stl or .om)");
 }
 
 }  // namespace
+
+bool has_single_uv_set(const Scene& scene) {
+  return scene.source_path != "-" && is_openmesh_extension(lowercase_extension(scene.source_path));
+}
+
+std::string lightmap_uv_name(const Scene& scene) {
+  return has_single_uv_set(scene) ? "texture coordinates" : "TEXCOORD_1";
+}
 
 Scene read_scene(const std::string& path) {
   if (format_of(path) == Format::OpenMesh) return read_openmesh_file(path);

@@ -54,4 +54,14 @@ Scene read_scene(const std::string& path);
 /// Throws lm::Error naming `path`; nothing is left at `path` on failure.
 void write_scene(const std::string& path, const Scene& scene);
 
+/// True for a scene read from OBJ, PLY, OFF, STL or OM: its file holds at
+/// most one UV set (an OBJ's `vt`), and that set is the lightmap set,
+/// Mesh::UV1 (CONVENTIONS.md "Scenes and meshes"; docs/conventions.md says why).
+bool has_single_uv_set(const Scene& scene);
+
+/// What the scene's file calls the lightmap UV set, for messages:
+/// "texture coordinates" when has_single_uv_set, else "TEXCOORD_1" (glTF,
+/// and scenes made in memory, which are written as glTF).
+std::string lightmap_uv_name(const Scene& scene);
+
 }  // namespace lm::scene

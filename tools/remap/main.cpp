@@ -41,7 +41,8 @@ void run_remap(Args& a) {
   const lm::scene::Scene scene = lm::scene::read_scene(a.mesh);
   bool has_uvs = false;
   for (const auto& m : scene.meshes) has_uvs |= m.has_lightmap_uvs();
-  if (!has_uvs) throw lm::Error(a.mesh, "no mesh has lightmap UVs (TEXCOORD_1): run unwrap first");
+  if (!has_uvs)
+    throw lm::Error(a.mesh, "no mesh has lightmap UVs (" + lm::scene::lightmap_uv_name(scene) + "): run unwrap first");
   const int resolution = scene.atlas.resolution;
   if (resolution <= 0) lm::cli::warn(a.mesh + ": no atlas resolution recorded; taking the warp's, no gutter check");
   const lm::warp::WarpGrid warp = lm::warp::read_warp(a.warp, resolution, resolution);

@@ -156,7 +156,17 @@ TEST(BakeCli, MeshWithoutLightmapUvsSaysToRunUnwrap) {
   const fs::path out = dir / "lm.exr";
   const auto run = lm::test::run("bake", quote(scene) + " -o " + quote(out) + " --resolution 16");
   expect_failure_without_output(run, scene, out);
-  EXPECT_NE(run.err.find("unwrap"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("has no lightmap UVs (TEXCOORD_1); run unwrap first"), std::string::npos) << run.err;
+}
+
+TEST(BakeCli, ObjWithoutTextureCoordinatesNamesThemAsTheObjDoes) {
+  const fs::path dir = lm::test::scratch_dir();
+  const fs::path scene = dir / "quad.obj", out = dir / "lm.exr";
+  std::ofstream(scene) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n";
+  const auto run = lm::test::run("bake", quote(scene) + " -o " + quote(out) + " --resolution 16");
+  expect_failure_without_output(run, scene.string(), out);
+  EXPECT_NE(run.err.find("mesh \"quad\" has no lightmap UVs (texture coordinates); run unwrap first"),
+            std::string::npos) << run.err;
 }
 
 TEST(BakeCli, UvsOutsideTheUnitSquareAreRejected) {

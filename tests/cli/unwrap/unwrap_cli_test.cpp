@@ -116,7 +116,9 @@ TEST(UnwrapCli, KeepUvRejectsAFoldedChartNamingTheTriangle) {
   expect_failure_without_output(in.string() + " -o " + (dir / "out.gltf").string() + " --keep-uv", in,
                                 dir / "out.gltf");
   const auto r = run("unwrap", in.string() + " -o " + (dir / "out.gltf").string() + " --keep-uv");
-  EXPECT_NE(r.err.find("TEXCOORD_1: triangle 1 is flipped"), std::string::npos) << r.err;  // an OBJ's vt are lightmap UVs
+  // An OBJ's vt are its lightmap UVs, named as the OBJ names them.
+  EXPECT_NE(r.err.find("mesh \"folded\": texture coordinates: triangle 1 is flipped"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("TEXCOORD"), std::string::npos) << r.err;
 }
 
 TEST(UnwrapCli, BadOptionIsACommandLineMistake) {
