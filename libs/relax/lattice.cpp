@@ -58,6 +58,20 @@ CellSprings cell_springs(const Gradient& g, const RelaxOptions& o, int x, int y)
   return s;
 }
 
+// The per-cell fields of L's W × H cells: no energy, no chart, springs of
+// rest extent and compliance `spring`, none rigid.
+void allocate_cells(Lattice& L, double spring) {
+  const std::size_t cells = L.cells();
+  L.energy.assign(cells * std::size_t(L.channels), 0.0);
+  L.chart.assign(cells, 0);
+  L.rest_h.assign(cells, spring);
+  L.rest_v.assign(cells, spring);
+  L.comp_h.assign(cells, spring);
+  L.comp_v.assign(cells, spring);
+  L.rigid_h.assign(cells, 0);
+  L.rigid_v.assign(cells, 0);
+}
+
 }  // namespace
 
 Lattice fine_lattice(const Gradient& g, const RelaxOptions& o) {
@@ -72,14 +86,7 @@ Lattice fine_lattice(const Gradient& g, const RelaxOptions& o) {
   L.y1 = g.height + ring;
   L.clamp_border = o.boundary == Boundary::Same;
   const std::size_t cells = L.cells();
-  L.energy.assign(cells * std::size_t(L.channels), 0.0);
-  L.chart.assign(cells, 0);
-  L.rest_h.assign(cells, 1.0);
-  L.rest_v.assign(cells, 1.0);
-  L.comp_h.assign(cells, 1.0);
-  L.comp_v.assign(cells, 1.0);
-  L.rigid_h.assign(cells, 0);
-  L.rigid_v.assign(cells, 0);
+  allocate_cells(L, 1.0);
 
   std::vector<double> mass_h(cells), mass_v(cells);
   tbb::parallel_for(0, L.H, [&](int j) {
@@ -212,14 +219,7 @@ Lattice coarsen(const Lattice& f) {
   c.nominal_area = 4.0 * f.nominal_area;
   c.clamp_border = f.clamp_border;
   const std::size_t cells = c.cells(), fcells = f.cells();
-  c.energy.assign(cells * std::size_t(c.channels), 0.0);
-  c.chart.assign(cells, 0);
-  c.rest_h.assign(cells, 0.0);
-  c.rest_v.assign(cells, 0.0);
-  c.comp_h.assign(cells, 0.0);
-  c.comp_v.assign(cells, 0.0);
-  c.rigid_h.assign(cells, 0);
-  c.rigid_v.assign(cells, 0);
+  allocate_cells(c, 0.0);  // the children's springs are added up below
   for (int J = 0; J < c.H; ++J) {
     for (int I = 0; I < c.W; ++I) {
       const std::size_t C = c.cell(I, J);

@@ -21,20 +21,28 @@ void node_sums(const Lattice& L, int i, int j, F&& add) {
   if (j > 0) add(L.ev_w[std::size_t(j - 1) * std::size_t(W + 1) + std::size_t(i)], L.node(i, j - 1));
 }
 
+// visit(n, kind, sw, sx, sy) at every node n, in parallel over rows: sw is
+// Σ w over its springs, (sx, sy) is Σ w·e_m over its neighbours m.
+template <class F>
+void for_each_node_sum(const Lattice& L, const std::vector<double>& ex, const std::vector<double>& ey, F&& visit) {
+  tbb::parallel_for(0, L.H + 1, [&](int j) {
+    for (int i = 0; i <= L.W; ++i) {
+      const std::size_t n = L.node(i, j);
+      double sw = 0, sx = 0, sy = 0;
+      node_sums(L, i, j, [&](double w, std::size_t m) { sw += w, sx += w * ex[m], sy += w * ey[m]; });
+      visit(n, L.kind[n], sw, sx, sy);
+    }
+  });
+}
+
 // Damped Jacobi sweeps on A e = r, both coordinates.
 void smooth(const Lattice& L, const std::vector<double>& rx, const std::vector<double>& ry, std::vector<double>& ex,
             std::vector<double>& ey, int sweeps) {
   std::vector<double> nx(ex.size()), ny(ey.size());
   for (int s = 0; s < sweeps; ++s) {
-    tbb::parallel_for(0, L.H + 1, [&](int j) {
-      for (int i = 0; i <= L.W; ++i) {
-        const std::size_t n = L.node(i, j);
-        double sw = 0, sx = 0, sy = 0;
-        node_sums(L, i, j, [&](double w, std::size_t m) { sw += w, sx += w * ex[m], sy += w * ey[m]; });
-        const std::uint8_t k = L.kind[n];
-        nx[n] = (k & kHoldX) ? 0.0 : ex[n] + kOmega * ((rx[n] + sx) / sw - ex[n]);
-        ny[n] = (k & kHoldY) ? 0.0 : ey[n] + kOmega * ((ry[n] + sy) / sw - ey[n]);
-      }
+    for_each_node_sum(L, ex, ey, [&](std::size_t n, std::uint8_t k, double sw, double sx, double sy) {
+      nx[n] = (k & kHoldX) ? 0.0 : ex[n] + kOmega * ((rx[n] + sx) / sw - ex[n]);
+      ny[n] = (k & kHoldY) ? 0.0 : ey[n] + kOmega * ((ry[n] + sy) / sw - ey[n]);
     });
     ex.swap(nx);
     ey.swap(ny);
@@ -46,15 +54,9 @@ void error_residual(const Lattice& L, const std::vector<double>& rx, const std::
                     std::vector<double>& oy) {
   ox.assign(L.nodes(), 0.0);
   oy.assign(L.nodes(), 0.0);
-  tbb::parallel_for(0, L.H + 1, [&](int j) {
-    for (int i = 0; i <= L.W; ++i) {
-      const std::size_t n = L.node(i, j);
-      double sw = 0, sx = 0, sy = 0;
-      node_sums(L, i, j, [&](double w, std::size_t m) { sw += w, sx += w * ex[m], sy += w * ey[m]; });
-      const std::uint8_t k = L.kind[n];
-      ox[n] = (k & kHoldX) ? 0.0 : rx[n] - (sw * ex[n] - sx);
-      oy[n] = (k & kHoldY) ? 0.0 : ry[n] - (sw * ey[n] - sy);
-    }
+  for_each_node_sum(L, ex, ey, [&](std::size_t n, std::uint8_t k, double sw, double sx, double sy) {
+    ox[n] = (k & kHoldX) ? 0.0 : rx[n] - (sw * ex[n] - sx);
+    oy[n] = (k & kHoldY) ? 0.0 : ry[n] - (sw * ey[n] - sy);
   });
 }
 

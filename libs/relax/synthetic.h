@@ -13,14 +13,20 @@
 
 namespace lm::relax::synthetic {
 
-/// A gradient whose energies are `f(x, y)` in every channel, all chart.
-inline Gradient uniform_channels(int w, int h, const std::function<double(int, int)>& f) {
+/// A w × h gradient, all chart, of zero energy.
+inline Gradient all_chart(int w, int h) {
   Gradient g;
   g.width = w;
   g.height = h;
   const std::size_t n = std::size_t(w) * std::size_t(h);
-  g.north.resize(n), g.east.resize(n), g.south.resize(n), g.west.resize(n);
+  g.north.assign(n, 0.0f), g.east.assign(n, 0.0f), g.south.assign(n, 0.0f), g.west.assign(n, 0.0f);
   g.chart.assign(n, 1);
+  return g;
+}
+
+/// A gradient whose energies are `f(x, y)` in every channel, all chart.
+inline Gradient uniform_channels(int w, int h, const std::function<double(int, int)>& f) {
+  Gradient g = all_chart(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::size_t c = std::size_t(y) * std::size_t(w) + std::size_t(x);
@@ -52,12 +58,7 @@ inline double shadow_lightmap(int w, int h, int x, int y) {
 /// map is split into four charts separated by 2-texel gutters and a band of
 /// empty space on the right.
 inline Gradient shadow_edges(int w, int h, bool charts = false) {
-  Gradient g;
-  g.width = w;
-  g.height = h;
-  const std::size_t n = std::size_t(w) * std::size_t(h);
-  g.north.resize(n), g.east.resize(n), g.south.resize(n), g.west.resize(n);
-  g.chart.assign(n, 1);
+  Gradient g = all_chart(w, h);
   auto covered = [&](int x, int y) {
     if (!charts) return true;
     const int gx = w / 2, gy = h / 2;
@@ -75,10 +76,7 @@ inline Gradient shadow_edges(int w, int h, bool charts = false) {
     for (int x = 0; x < w; ++x) {
       const std::size_t c = std::size_t(y) * std::size_t(w) + std::size_t(x);
       g.chart[c] = covered(x, y);
-      if (!g.chart[c]) {
-        g.north[c] = g.east[c] = g.south[c] = g.west[c] = 0.0f;
-        continue;
-      }
+      if (!g.chart[c]) continue;  // gutter: no energy
       g.north[c] = float(rel(x, y, x, y - 1));
       g.east[c] = float(rel(x, y, x + 1, y));
       g.south[c] = float(rel(x, y, x, y + 1));
