@@ -37,20 +37,6 @@ OcclusionRay shadow_ray(const TraceScene& scene, const SurfacePoint& point, cons
   return lm::trace::occlusion_ray(origin, to_target / length, std::max(0.0, length - margin));
 }
 
-// The shadow ray from `point` to the light point at offset `w` (from p) on
-// an emitter with unit normal `light_normal`: from the offset origin, its
-// unnormalised direction reaching the point at t = 1 (Embree takes any
-// length), stopped short as shadow_ray() does. Written without a square
-// root except at grazing angles, since it runs once per area-light sample.
-OcclusionRay area_shadow_ray(const SurfacePoint& point, const Vector3d& w, const Vector3d& light_normal, double eps) {
-  const Vector3d origin = lm::trace::offset_origin(point.p, point.ng, w, eps);
-  const Vector3d to_target = point.p + w - origin;
-  // Stop eps / max(cosθ′, 0.01) short of the target, in units of |to_target|.
-  const double along = -light_normal.dot(to_target), length2 = to_target.squaredNorm();
-  const double scaled_cos = along * along >= 1e-4 * length2 ? along : 0.01 * std::sqrt(length2);
-  return lm::trace::occlusion_ray(origin, to_target, std::max(0.0, 1.0 - eps / scaled_cos));
-}
-
 void add_punctual(const LightSet& lights, const TraceScene& scene, const std::vector<SurfacePoint>& points,
                   std::size_t begin, std::size_t end, const Bounds& box, std::vector<Vector3d>& E,
                   DirectStats& stats) {
@@ -86,18 +72,158 @@ struct Visibility {
   bool is_penumbra() const { return visible > 0 && blocked > 0; }
 };
 
-// The shadow rays of one pass over area-light samples and, per ray, its
-// point (index into the batch), light, offset w to the light point and pick
-// probability, to weigh it afterwards if the point lies in a penumbra; also
-// the pass's (0,2)-sequence bits, which every point shifts by its own
-// amount. Kept per thread and only ever grown, so that passes allocate
-// nothing once warm.
+// Area-light samples are drawn in single precision from per-batch tables:
+// the lights in the picker's order, and for every point and light the
+// offset from the point's ray origin to the light's first vertex, computed
+// in double, so that a sample's offset is a sum of small numbers accurate
+// to ~1e-7 of the distance, far below the ray offset (1e-5 of the scene).
+struct FrameLight {
+  Eigen::Vector3f e1, e2;  ///< edges from the first vertex to the others
+  Eigen::Vector3f normal;  ///< unit front normal
+  float low = 0, inverse_probability = 1;  ///< the picker's interval [low, low + probability)
+  double probability = 1;
+  int index = 0;           ///< into LightSet::area
+};
+
+// One light as seen from one point. `uniform`: every point of the light
+// faces the receiver, lies in front of its geometric normal and is seen at
+// cosθ′ ≥ 0.01; then every shadow ray starts at the front origin and, as
+// its offset along the light's normal is the same for the whole light,
+// stops at the same t, so a sample costs a pick, a square root and a sum.
+struct SeenLight {
+  Eigen::Vector3f to_p0;  ///< first vertex − front ray origin, metres
+  float tfar = 0;         ///< the uniform rays' end
+  bool uniform = false;
+};
+
+struct FramePoint {
+  Eigen::Vector3f n, ng;                      ///< unit shading and geometric normals
+  Eigen::Vector3f lift;                       ///< ray offset × ng
+  Eigen::Vector3f origin_front, origin_back;  ///< world ray origins lifted to either side
+};
+
+struct LightFrame {
+  std::vector<float> cdf;  ///< the picker's, rounded to float; last = 1
+  std::vector<FrameLight> lights;
+  std::vector<FramePoint> points;  ///< by index in the batch
+  std::vector<SeenLight> seen;     ///< point j, light k at j · lights.size() + k
+  float eps = 0;                   ///< the scene's ray offset, metres
+
+  LightFrame(const LightSet& set, const AreaLightPicker& picker, std::size_t batch, double ray_offset)
+      : points(batch), seen(batch * picker.lights.size()), eps(float(ray_offset)) {
+    float low = 0;
+    for (std::size_t k = 0; k < picker.lights.size(); ++k) {
+      const AreaLight& a = set.area[std::size_t(picker.lights[k])];
+      const float high = k + 1 == picker.lights.size() ? 1.0f : float(picker.cdf[k]);
+      FrameLight l;
+      l.e1 = (a.p1 - a.p0).cast<float>();
+      l.e2 = (a.p2 - a.p0).cast<float>();
+      l.normal = a.normal.cast<float>();
+      l.low = low;
+      l.probability = double(high) - double(low);
+      l.inverse_probability = l.probability > 0 ? float(1.0 / l.probability) : 0.0f;
+      l.index = picker.lights[k];
+      cdf.push_back(high);
+      lights.push_back(l);
+      low = high;
+    }
+  }
+
+  const SeenLight& seen_light(std::size_t j, std::size_t k) const { return seen[j * lights.size() + k]; }
+
+  void add_point(std::size_t j, const SurfacePoint& sp, const LightSet& set) {
+    const Vector3d lift = double(eps) * sp.ng, front = sp.p + lift;
+    FramePoint& f = points[j];
+    f.n = sp.n.cast<float>();
+    f.ng = sp.ng.cast<float>();
+    f.lift = lift.cast<float>();
+    f.origin_front = front.cast<float>();
+    f.origin_back = (sp.p - lift).cast<float>();
+    for (std::size_t k = 0; k < lights.size(); ++k) {
+      const AreaLight& a = set.area[std::size_t(lights[k].index)];
+      SeenLight& s = seen[j * lights.size() + k];
+      s.to_p0 = (a.p0 - front).cast<float>();
+      const double along = -a.normal.dot(a.p0 - front);
+      double reach2 = 0;
+      bool all_facing = along > 0;
+      for (const Vector3d* v : {&a.p0, &a.p1, &a.p2}) {
+        const Vector3d w = *v - sp.p;
+        all_facing = all_facing && sp.n.dot(w) > 0 && sp.ng.dot(w) >= 0 && -a.normal.dot(w) > 0;
+        reach2 = std::max(reach2, (*v - front).squaredNorm());
+      }
+      s.uniform = all_facing && along * along >= 1e-4 * reach2;
+      s.tfar = s.uniform ? float(std::max(0.0, 1.0 - double(eps) / along)) : 0.0f;
+    }
+  }
+};
+
+// Sample `bits` of the (0,2) sequence shifted by a point's (sx, sy): the
+// light picked in proportion to power (the first coordinate rescaled for
+// reuse, so stratification carries over) and the offset d from the point's
+// front ray origin to a uniform point of that light.
+struct FrameSample {
+  std::size_t light;
+  Eigen::Vector3f d;
+};
+
+inline FrameSample frame_sample(const LightFrame& frame, std::size_t j, Bits02 bits, std::uint32_t sx,
+                                std::uint32_t sy) {
+  constexpr float kBelowOne = 1.0f - 0x1.0p-24f;
+  float ux = float((bits.x ^ sx) >> 8) * 0x1.0p-24f;  // 24 bits: exact in float, in [0, 1)
+  const float uy = float((bits.y ^ sy) >> 8) * 0x1.0p-24f;
+  const auto k = std::size_t(std::upper_bound(frame.cdf.begin(), frame.cdf.end() - 1, ux) - frame.cdf.begin());
+  const FrameLight& light = frame.lights[k];
+  ux = std::min((ux - light.low) * light.inverse_probability, kBelowOne);
+  const float r = std::sqrt(ux);  // uniform on the triangle: barycentrics (r(1 − uy), r·uy)
+  return {k, frame.seen_light(j, k).to_p0 + (r * (1.0f - uy)) * light.e1 + (r * uy) * light.e2};
+}
+
+// The shadow ray of sample `s` of point j, its direction left unnormalised
+// so that the light point is at t = 1, stopped eps / max(cosθ′, 0.01) short
+// of it (in lengths of the direction), from the origin lifted to the side
+// the light point is on. False (and `ray` unspecified) when the light point
+// and the receiver do not face each other (as faces()).
+inline bool frame_shadow_ray(const LightFrame& frame, std::size_t j, const FrameSample& s, OcclusionRay& ray) {
+  const SeenLight& seen = frame.seen_light(j, s.light);
+  const FramePoint& point = frame.points[j];
+  if (seen.uniform) {
+    ray = lm::trace::occlusion_ray(point.origin_front, s.d, seen.tfar);
+    return true;
+  }
+  const Eigen::Vector3f& normal = frame.lights[s.light].normal;
+  const Eigen::Vector3f w = s.d + point.lift;  // from the point itself
+  const bool front = point.ng.dot(w) >= 0.0f;
+  const Eigen::Vector3f d = front ? s.d : Eigen::Vector3f(w + point.lift);
+  const float along = -normal.dot(d), length2 = d.squaredNorm();
+  const float scaled_cos = along * along >= 1e-4f * length2 ? along : 0.01f * std::sqrt(length2);
+  ray = lm::trace::occlusion_ray(front ? point.origin_front : point.origin_back, d,
+                                 std::max(0.0f, 1.0f - frame.eps / scaled_cos));
+  return point.n.dot(w) > 0.0f && -normal.dot(w) > 0.0f;
+}
+
+// The unshadowed estimate f = L·cosθ·cosθ′·A / r⁴ / probability of sample
+// `s` of point j (per channel; w unnormalised, hence r⁴).
+Vector3d frame_estimate(const LightSet& lights, const LightFrame& frame, std::size_t j, const FrameSample& s) {
+  const FrameLight& l = frame.lights[s.light];
+  const Eigen::Vector3f w = s.d + frame.points[j].lift;
+  const double cos_receiver = double(frame.points[j].n.dot(w)), cos_emitter = -double(l.normal.dot(w));
+  if (!(cos_receiver > 0 && cos_emitter > 0)) return Vector3d::Zero();
+  const double r2 = double(w.squaredNorm());
+  const AreaLight& light = lights.area[std::size_t(l.index)];
+  return light.radiance * (cos_receiver * cos_emitter * light.area / (r2 * r2 * l.probability));
+}
+
+// The shadow rays of one pass over area-light samples [first, last): per
+// point, its rays are consecutive, [ray_begin[j], ray_begin[j + 1]), and
+// each ray keeps the index of its sample within the pass, so that the
+// estimate f of a penumbra point's sample can be recomputed afterwards
+// (few points are in a penumbra). Kept per thread and only ever grown, so
+// that passes allocate nothing once warm.
 struct AreaPass {
   std::vector<Bits02> sequence;
   std::vector<OcclusionRay> rays;
-  std::vector<std::uint32_t> owner, light;
-  std::vector<Vector3d> w;
-  std::vector<double> probability;
+  std::vector<std::uint32_t> sample;
+  std::vector<std::size_t> ray_begin;
   std::size_t count = 0;  ///< rays of this pass
 
   void start(int first, int last, std::size_t points) {
@@ -106,74 +232,62 @@ struct AreaPass {
     const std::size_t most = points * sequence.size();
     if (rays.size() < most) {
       rays.resize(most);
-      owner.resize(most);
-      light.resize(most);
-      w.resize(most);
-      probability.resize(most);
+      sample.resize(most);
     }
+    ray_begin.assign(1, 0);
     count = 0;
   }
 };
 
-// Builds the shadow rays of samples [first, last) of the points `which`:
-// one per sample whose light point and receiver face each other.
-void build_area_rays(const LightSet& lights, const AreaLightPicker& picker, double eps,
-                     const std::vector<SurfacePoint>& points, const std::vector<std::size_t>& which,
+// Builds the shadow rays of the pass for the points `which`: one per sample
+// whose light point and receiver face each other (written at every sample,
+// kept by advancing only then, so the loop does not branch on it).
+void build_area_rays(const LightFrame& frame, const std::vector<std::size_t>& which,
                      const std::vector<Visibility>& vis, std::size_t begin, AreaPass& pass) {
   for (std::size_t i : which) {
-    const Visibility& v = vis[i - begin];
-    const SurfacePoint& point = points[i];
-    for (const Bits02& bits : pass.sequence) {
-      Eigen::Vector2d u = shifted_02(bits, v.shift_x, v.shift_y);
-      double probability = 1.0;
-      const int index = picker.pick(u.x(), probability);
-      const AreaLight& light = lights.area[std::size_t(index)];
-      const Vector3d w = area_light_point(light, u) - point.p;
-      if (!faces(light, w, point.n)) continue;
-      pass.rays[pass.count] = area_shadow_ray(point, w, light.normal, eps);
-      pass.owner[pass.count] = std::uint32_t(i - begin);
-      pass.light[pass.count] = std::uint32_t(index);
-      pass.w[pass.count] = w;
-      pass.probability[pass.count] = probability;
-      ++pass.count;
+    const std::size_t j = i - begin;
+    const Visibility& v = vis[j];
+    for (std::size_t s = 0; s < pass.sequence.size(); ++s) {
+      const FrameSample sample = frame_sample(frame, j, pass.sequence[s], v.shift_x, v.shift_y);
+      const bool kept = frame_shadow_ray(frame, j, sample, pass.rays[pass.count]);
+      pass.sample[pass.count] = std::uint32_t(s);
+      pass.count += kept ? 1 : 0;
     }
+    pass.ray_begin.push_back(pass.count);
   }
 }
 
-// Counts the pass's visible and blocked rays per point, then adds the
-// unshadowed estimates f = L·weight / probability of the penumbra points'
-// rays to their sums, in sample order.
-void tally_area_rays(const LightSet& lights, const std::vector<SurfacePoint>& points, std::size_t begin,
-                     const AreaPass& pass, std::vector<Visibility>& vis) {
-  for (std::size_t k = 0; k < pass.count; ++k) {
-    Visibility& v = vis[pass.owner[k]];
-    if (lm::trace::is_blocked(pass.rays[k])) {
-      ++v.blocked;
-    } else {
-      ++v.visible;
-    }
-  }
-  for (std::size_t k = 0; k < pass.count; ++k) {
-    Visibility& v = vis[pass.owner[k]];
+// Counts each point's visible and blocked rays of the pass, then adds the
+// unshadowed estimates of the penumbra points' rays to their sums, in
+// sample order.
+void tally_area_rays(const LightSet& lights, const LightFrame& frame, const std::vector<std::size_t>& which,
+                     std::size_t begin, const AreaPass& pass, std::vector<Visibility>& vis) {
+  for (std::size_t m = 0; m < which.size(); ++m) {
+    const std::size_t j = which[m] - begin, first = pass.ray_begin[m], last = pass.ray_begin[m + 1];
+    Visibility& v = vis[j];
+    int blocked = 0;
+    for (std::size_t k = first; k < last; ++k) blocked += lm::trace::is_blocked(pass.rays[k]) ? 1 : 0;
+    v.blocked += blocked;
+    v.visible += int(last - first) - blocked;
     if (!v.is_penumbra()) continue;
-    const AreaLight& light = lights.area[pass.light[k]];
-    const double weight = area_sample_weight(light, pass.w[k], points[begin + pass.owner[k]].n);
-    const Vector3d f = light.radiance * (weight / pass.probability[k]);
-    v.sum_f += f;
-    if (!lm::trace::is_blocked(pass.rays[k])) v.sum_fv += f;
+    for (std::size_t k = first; k < last; ++k) {
+      const FrameSample sample = frame_sample(frame, j, pass.sequence[pass.sample[k]], v.shift_x, v.shift_y);
+      const Vector3d f = frame_estimate(lights, frame, j, sample);
+      v.sum_f += f;
+      if (!lm::trace::is_blocked(pass.rays[k])) v.sum_fv += f;
+    }
   }
 }
 
-void trace_area_samples(const LightSet& lights, const AreaLightPicker& picker, const TraceScene& scene,
-                        const std::vector<SurfacePoint>& points, const std::vector<std::size_t>& which,
-                        int first, int last, std::vector<Visibility>& vis, std::size_t begin,
-                        DirectStats& stats) {
+void trace_area_samples(const LightSet& lights, const LightFrame& frame, const TraceScene& scene,
+                        const std::vector<std::size_t>& which, int first, int last, std::vector<Visibility>& vis,
+                        std::size_t begin, DirectStats& stats) {
   thread_local AreaPass pass;
   pass.start(first, last, which.size());
-  build_area_rays(lights, picker, scene.ray_offset(), points, which, vis, begin, pass);
+  build_area_rays(frame, which, vis, begin, pass);
   scene.occluded(pass.rays.data(), pass.count, true);
   stats.rays += pass.count;
-  tally_area_rays(lights, points, begin, pass, vis);
+  tally_area_rays(lights, frame, which, begin, pass, vis);
 }
 
 // Whether a point can take area light at all (some sample of it has weight),
@@ -206,10 +320,12 @@ void add_area(const LightSet& lights, const TraceScene& scene, const std::vector
   }
   const AreaLightPicker picker = make_picker(lights, reaching);
   if (picker.empty()) return;
+  LightFrame frame(lights, picker, end - begin, scene.ray_offset());
   std::vector<Visibility> vis(end - begin);
   std::vector<std::size_t> lit;
   for (std::size_t i = begin; i < end; ++i) {
     if (!may_see_area_light(lights, reaching, points[i])) continue;
+    frame.add_point(i - begin, points[i], lights);
     Visibility& v = vis[i - begin];
     Rng rng(seed, keys[i]);
     v.shift_x = std::uint32_t(rng.next_u64());
@@ -218,7 +334,7 @@ void add_area(const LightSet& lights, const TraceScene& scene, const std::vector
   }
   const int samples = std::max(1, options.samples);
   const int first = options.early_exit_samples > 0 ? std::min(samples, options.early_exit_samples) : samples;
-  trace_area_samples(lights, picker, scene, points, lit, 0, first, vis, begin, stats);
+  trace_area_samples(lights, frame, scene, lit, 0, first, vis, begin, stats);
   // A point none of whose first samples had weight is lit only when its exact
   // unshadowed irradiance says so (the cheap test above lets a few through).
   lit.erase(std::remove_if(lit.begin(), lit.end(),
@@ -236,7 +352,7 @@ void add_area(const LightSet& lights, const TraceScene& scene, const std::vector
   }
   if (first < samples) {
     stats.early_exits += lit.size() - penumbra.size();
-    trace_area_samples(lights, picker, scene, points, penumbra, first, samples, vis, begin, stats);
+    trace_area_samples(lights, frame, scene, penumbra, first, samples, vis, begin, stats);
   }
   stats.penumbra_points += penumbra.size();
   // The exact unshadowed irradiance only where some sample got through (never in umbrae).

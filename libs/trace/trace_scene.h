@@ -63,6 +63,19 @@ inline OcclusionRay occlusion_ray(const Vector3d& origin, const Vector3d& direct
   return r;
 }
 
+/// The same from single-precision values, as Embree stores them.
+inline OcclusionRay occlusion_ray(const Vector3f& origin, const Vector3f& direction, float tfar) {
+  OcclusionRay r;
+  r.org_x = origin.x();
+  r.org_y = origin.y();
+  r.org_z = origin.z();
+  r.dir_x = direction.x();
+  r.dir_y = direction.y();
+  r.dir_z = direction.z();
+  r.tfar = tfar;
+  return r;
+}
+
 /// A closest-hit ray laid out exactly as Embree's RTCRayHit, so that streams
 /// of them go to rtcIntersect1M without copying or converting. After
 /// tracing, `ray.tfar` is the hit distance and `primitive` the row of F, or
