@@ -101,7 +101,11 @@ bool texel_points(const BakeScene& scene, const TexelCover& cover, const BakeOpt
   }
   if (any) return true;
   static const std::vector<Eigen::Vector2d> fallbacks = fallback_offsets();
-  for (std::size_t f = 0; f < fallbacks.size(); ++f) try_point(fallbacks[f], 64 + f, 1.0 / double(fallbacks.size()));
+  for (std::size_t f = 0; f < fallbacks.size(); ++f) {
+    // At K = 1 the grid's middle is the centre just found inside: it keeps its weight, with no light.
+    if (K == 1 && fallbacks[f] == Eigen::Vector2d(0.5, 0.5)) continue;
+    try_point(fallbacks[f], 64 + f, 1.0 / double(fallbacks.size()));
+  }
   return any;
 }
 

@@ -42,6 +42,29 @@ bool same_bytes(const Image& a, const Image& b) {
   return true;
 }
 
+TEST(Bake, HiddenTexelTestsEachPositionOnce) {
+  // A receiver inside a closed box: every texel is hidden. A hidden position
+  // takes 9 of its 16 validity rays (8 back faces decide nothing, the 9th
+  // makes more than half); at K = 1 a texel tries its centre, then the 3×3
+  // fallback grid less its middle, which is the centre: 9 positions, 81 rays.
+  lm::scene::Scene scene;
+  const int grey = test::add_material(scene, Vector3d(0.5, 0.5, 0.5));
+  test::add_plane(scene, 1.0, 0.5, grey);
+  test::add_box(scene, Vector3d(-1, -1, 0), Vector3d(1, 1, 1), grey, false, false);
+  lm::scene::PunctualLight light;
+  light.position = {0, 0, 0.8};
+  light.intensity = 10;
+  scene.lights.push_back(light);
+  BakeOptions options;
+  options.resolution = 8;
+  const BakeResult r = bake(prepare(scene, "t"), options, "t");
+  EXPECT_EQ(r.stats.texels_covered, 64u);
+  EXPECT_EQ(r.stats.texels_invalid, 64u);
+  EXPECT_EQ(r.stats.rays_validity, 64u * 9u * 9u);
+  EXPECT_EQ(r.stats.rays_shadow, 0u);
+  EXPECT_EQ(*std::max_element(r.lightmap.channels[0].texels.begin(), r.lightmap.channels[0].texels.end()), 0.0f);
+}
+
 TEST(Bake, OneAndTwoThreadsGiveTheSameBytesForEveryEffect) {
   const BakeScene scene = prepare(busy_scene(), "t");
   for (Effect effect : {Effect::Direct, Effect::Ao, Effect::Indirect}) {
