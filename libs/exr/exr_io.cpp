@@ -166,6 +166,8 @@ void share_threads_with_openexr() {
 void write_exr_file(const std::string& temporary, const Image& image, const Attributes& attributes, PixelType type) {
   Imf::Header header(image.width, image.height);
   header.compression() = Imf::ZIP_COMPRESSION;
+  // Level 1: half the time of OpenEXR's default level 4 for a 512² float lightmap, files ~2 % larger.
+  header.zipCompressionLevel() = 1;
   for (const auto& [key, value] : attributes) header.insert(kAttributePrefix + key, Imf::StringAttribute(value));
   const std::vector<std::vector<half>> halves = type == PixelType::Half ? to_half(image) : std::vector<std::vector<half>>{};
   const Imf::PixelType pixel = type == PixelType::Half ? Imf::HALF : Imf::FLOAT;

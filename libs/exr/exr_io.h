@@ -27,7 +27,7 @@ struct ExrFile {
 /// kMaxDimension a side, or holds NaN or infinite texels.
 ExrFile read_exr(const std::string& path);
 
-/// Writes `image` with `attributes` (ZIP compression), atomically;
+/// Writes `image` with `attributes` (ZIP compression, level 1), atomically;
 /// `path` "-" writes standard output. Throws lm::Error naming the file.
 void write_exr(const std::string& path, const Image& image, const Attributes& attributes = {},
                PixelType type = PixelType::Float);
