@@ -79,6 +79,20 @@ TEST(Lights, SquareEmitterMatchesTheRectangleViewFactorFormula) {
   }
 }
 
+TEST(Lights, EmitterCloseAboveMatchesTheRectangleViewFactorFormula) {
+  // 2 cm under the light the corners' directions are nearly horizontal: edges
+  // subtend angles near 90° and, by a side, near 180°, so every branch of the
+  // angle in Lambert's formula is taken.
+  const auto lights = square_light(-0.5, 0.5, -0.25, 0.75, 0.02, 3.0);
+  for (const Vector3d& p : {Vector3d(0, 0.25, 0), Vector3d(0.49, 0.25, 0), Vector3d(0.3, 0.74, 0),
+                            Vector3d(-0.499, -0.249, 0), Vector3d(0.6, 0.8, 0)}) {
+    double E = 0;
+    for (const AreaLight& l : lights) E += area_irradiance(l, p, Vector3d(0, 0, 1)).x();
+    const double expected = test::rectangle_irradiance(3.0, -0.5, 0.5, -0.25, 0.75, 0.02, p.x(), p.y());
+    EXPECT_NEAR(E / expected, 1.0, 1e-9) << p.transpose();
+  }
+}
+
 TEST(Lights, EmitterLightsOnlyItsFrontSide) {
   const auto lights = square_light(-0.5, 0.5, -0.5, 0.5, 1.0, 1.0);
   EXPECT_EQ(area_irradiance(lights[0], Vector3d(0, 0, 2), Vector3d(0, 0, -1)).x(), 0.0);
