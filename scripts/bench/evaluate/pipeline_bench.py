@@ -67,8 +67,8 @@ MAKEFILE = ROOT / "scripts" / "lightmap.mk"
 METRICS = ["rmse", "relative_rmse", "p99", "rmse_transition", "p99_transition", "rmse_elsewhere",
            "transition_points", "density_transition", "density_elsewhere",
            "density_ratio_transition", "density_ratio_elsewhere", "rmse_ratio_transition", "rmse_ratio_all"]
-RUN_FIELDS = ["scene", "resolution", "texels", "method", "passes", "status", "seconds"] + METRICS
-SWEEP_FIELDS = ["scene", "resolution", "texels", "status", "seconds", "rmse", "rmse_transition",
+RUN_FIELDS = ["scene", "resolution", "texels", "method", "passes", "status", "seconds", "cpu_seconds"] + METRICS
+SWEEP_FIELDS = ["scene", "resolution", "texels", "status", "seconds", "cpu_seconds", "rmse", "rmse_transition",
                 "density_transition"]
 EQUAL_FIELDS = ["scene", "resolution", "passes", "metric", "adaptive_rmse", "standard_texels_for_equal_error",
                 "texel_ratio", "note"]
@@ -97,6 +97,7 @@ class Pipeline:
         done = subprocess.run(["make", "--no-print-directory", "-s", "-f", str(MAKEFILE),
                                f"SCENE={self.scene_path}", f"OUT={self.out}", f"BIN={self.args.bin}",
                                f"RESOLUTION={self.resolution}", f"PASSES={max(passes, 1)}", "EFFECTS=direct",
+                               f"SAMPLES={self.args.samples}",
                                str(self.out / target)], capture_output=True, text=True)
         if done.returncode == 0:
             return None
@@ -108,12 +109,16 @@ class Pipeline:
         folder = self.out / ".stages"
         return {p.stem: json.loads(p.read_text()) for p in folder.glob("*.json")} if folder.is_dir() else {}
 
-    def seconds_up_to(self, k):
-        """Run time of the pipeline up to pass k's lightmap: unwrap, bake, then k times wavelet..bake."""
+    def seconds_up_to(self, k, clock="seconds"):
+        """Run time of the pipeline up to pass k's lightmap: unwrap, bake, then k times wavelet..bake.
+
+        clock: "seconds" (wall) or "cpu_seconds" (user + system, all threads)."""
         names = ["unwrap", "bake-pass0"] + [f"{s}{j}" for j in range(1, k + 1)
                                               for s in ("wavelet", "relax", "remap", "bake-pass")]
         stages = self.stages()
-        return round(sum(stages[n]["seconds"] for n in names), 3) if all(n in stages for n in names) else None
+        if not all(clock in stages.get(n, {}) for n in names):
+            return None
+        return round(sum(stages[n][clock] for n in names), 3)
 
     def filled(self, k):
         """Pass k's lightmap after compose's gutter fill, in float.
@@ -129,11 +134,12 @@ class Pipeline:
 
     def evaluate(self, k):
         """evaluate's JSON for pass k's layout and filled lightmap, against the standard layout when k > 0."""
-        result = self.out / f"evaluate{k}-{self.args.points}.json"
+        result = self.out / f"evaluate{k}-{self.args.points}-r{self.args.reference_samples}.json"
         maps = [self.filled(k)] + ([self.filled(0)] if k > 0 else [])
         if not is_fresh(result, [self.args.bin / "evaluate", self.layout(k), self.layout(0)] + maps):
             command = [str(self.args.bin / "evaluate"), str(self.scene_path), str(self.layout(k)), str(maps[0]),
-                       "--points", str(self.args.points), "--json", str(result), "--quiet"]
+                       "--points", str(self.args.points), "--reference-samples", str(self.args.reference_samples),
+                       "--json", str(result), "--quiet"]
             run_tool(command + (["--compare", str(self.layout(0)), str(maps[1])] if k > 0 else []))
         return json.loads(result.read_text())
 
@@ -173,7 +179,8 @@ def scored_row(pipeline, k, failure):
         row.update(metrics(pipeline.evaluate(k)))
     except RuntimeError as e:
         return dict(row, status="failed: " + str(e))
-    return dict(row, status="ok", seconds=pipeline.seconds_up_to(k))
+    return dict(row, status="ok", seconds=pipeline.seconds_up_to(k),
+                cpu_seconds=pipeline.seconds_up_to(k, "cpu_seconds"))
 
 
 def run_adaptive(pipeline, passes):
@@ -260,7 +267,7 @@ def plot(results, run_rows, sweep_rows):
     except ImportError:
         log("no plots: matplotlib is missing (apt-get install python3-matplotlib)")
         return
-    scenes = sorted({r["scene"] for r in run_rows})
+    scenes = sorted({r["scene"] for r in run_rows + sweep_rows})
     if not scenes:
         return
     for x_key, x_label, name in (("texels", "texels", "error_vs_texels.png"),
@@ -306,12 +313,12 @@ def markdown_table(header, rows):
     return "\n".join(lines + ["| " + " | ".join(map(str, row)) + " |" for row in rows])
 
 
-def stage_table(stage_rows):
-    """One row per scene and resolution: seconds per stage, passes 1, 2, ... joined by ' / '."""
+def stage_table(stage_rows, clock="seconds"):
+    """One row per scene and resolution: `clock` seconds per stage, passes 1, 2, ... joined by ' / '."""
     table = []
     for key in dict.fromkeys((r["scene"], r["resolution"]) for r in stage_rows):
         stages = {r["stage"]: r for r in stage_rows if (r["scene"], r["resolution"]) == key}
-        seconds = lambda name: number(stages[name]["seconds"], 3) if name in stages else "–"
+        seconds = lambda name: number(stages[name].get(clock), 3) if name in stages else "–"
         passes = sorted(int(n[len("relax"):]) for n in stages if n.startswith("relax"))
         per_pass = lambda stage: " / ".join(seconds(f"{stage}{k}") for k in passes)
         table.append([key[0], f"{key[1]}²", seconds("unwrap"), seconds("bake-pass0"), per_pass("wavelet"),
@@ -334,9 +341,9 @@ def sweep_table(sweep_rows):
 def summary(run_rows, sweep_rows, equal_rows, scene_rows, stage_rows):
     """The results as markdown tables (summary.md), to paste into docs/benchmarks.md."""
     runs = markdown_table(
-        ["scene", "texels", "K", "run time s", "RMSE at transitions lx (× standard)", "RMSE overall lx (×)",
+        ["scene", "texels", "K", "run time s", "CPU s", "RMSE at transitions lx (× standard)", "RMSE overall lx (×)",
          "texels/m² at transitions (×)", "status"],
-        [[r["scene"], f"{r['resolution']}²", r["passes"], number(r.get("seconds"), 4),
+        [[r["scene"], f"{r['resolution']}²", r["passes"], number(r.get("seconds"), 4), number(r.get("cpu_seconds"), 4),
           f"{number(r.get('rmse_transition'))} ({number(r.get('rmse_ratio_transition'))})",
           f"{number(r.get('rmse'))} ({number(r.get('rmse_ratio_all'))})",
           f"{number(r.get('density_transition'), 4)} ({number(r.get('density_ratio_transition'))})",
@@ -354,11 +361,14 @@ def summary(run_rows, sweep_rows, equal_rows, scene_rows, stage_rows):
           f" ({number(r.get('density_ratio_transition'))}×)", number(r.get("density_ratio_elsewhere")),
           number(r.get("rmse_ratio_transition")), number(r.get("rmse_ratio_all")), r["status"]]
          for r in scene_rows])
-    stages = markdown_table(["scene", "texels", "unwrap", "bake", "wavelet", "relax", "remap", "bake again",
-                             "peak MiB"], stage_table(stage_rows))
-    return "\n\n".join(["## Standard against adaptive", runs, "## Standard sweep",
-                         markdown_table(*sweep_table(sweep_rows)), "## Texels for equal error", equal,
-                         "## Every scene, one pass", scenes, "## Seconds per stage (pass 1 / 2 / 3)", stages]) + "\n"
+    stage_header = ["scene", "texels", "unwrap", "bake", "wavelet", "relax", "remap", "bake again", "peak MiB"]
+    stages, cpu = (markdown_table(stage_header, stage_table(stage_rows, clock)) for clock in ("seconds", "cpu_seconds"))
+    sections = [("## Standard against adaptive", runs, run_rows),
+                ("## Standard sweep", markdown_table(*sweep_table(sweep_rows)), sweep_rows),
+                ("## Texels for equal error", equal, equal_rows), ("## Every scene, one pass", scenes, scene_rows),
+                ("## Wall seconds per stage (pass 1 / 2 / 3)", stages, stage_rows),
+                ("## CPU seconds per stage (pass 1 / 2 / 3)", cpu, stage_rows)]
+    return "\n\n".join(part for title, table, rows in sections if rows for part in (title, table)) + "\n"
 
 
 def write_csv(path, fields, rows):
@@ -407,6 +417,9 @@ def parse_args():
     p.add_argument("--pictures", default="all", help="scenes to picture, 'all' for scenes/*.gltf, '' for none")
     p.add_argument("--picture-resolution", type=int, default=256, help="resolution of the --pictures runs")
     p.add_argument("--points", type=int, default=40000, help="evaluate's surface points")
+    p.add_argument("--reference-samples", type=int, default=64,
+                   help="evaluate's shadow rays per emissive triangle per point")
+    p.add_argument("--samples", type=int, default=64, help="bake's samples per texel (SAMPLES of lightmap.mk)")
     p.add_argument("--fresh", action="store_true", help="delete --work first")
     a = p.parse_args()
     a.bin, a.work = a.bin.resolve(), a.work.resolve()
@@ -435,12 +448,15 @@ def main():
                   if res in dict(runs_of(a.runs, scene)) else run_standard(Pipeline(a, scene, res))
                   for scene in a.scenes for res in a.sweep]
     scene_rows = [picture_row(Pipeline(a, scene, a.picture_resolution), a.images) for scene in a.pictures]
-    write_csv(a.results / "standard_vs_adaptive.csv", RUN_FIELDS, run_rows)
-    write_csv(a.results / "stage_times.csv", STAGE_FIELDS, stage_rows)
-    write_csv(a.results / "standard_sweep.csv", SWEEP_FIELDS, sweep_rows)
     equal_rows = equal_error_rows(run_rows, sweep_rows)
-    write_csv(a.results / "equal_error.csv", EQUAL_FIELDS, equal_rows)
-    write_csv(a.results / "scenes.csv", SCENE_FIELDS, scene_rows)
+    # Only the experiments that ran: a partial rerun (say --pictures '') keeps the other CSVs.
+    for name, fields, rows in (("standard_vs_adaptive.csv", RUN_FIELDS, run_rows),
+                               ("stage_times.csv", STAGE_FIELDS, stage_rows),
+                               ("standard_sweep.csv", SWEEP_FIELDS, sweep_rows),
+                               ("equal_error.csv", EQUAL_FIELDS, equal_rows),
+                               ("scenes.csv", SCENE_FIELDS, scene_rows)):
+        if rows:
+            write_csv(a.results / name, fields, rows)
     plot(a.results, run_rows, sweep_rows)
     (a.results / "summary.md").write_text(summary(run_rows, sweep_rows, equal_rows, scene_rows, stage_rows))
     (a.results / "machine.txt").write_text(f"started: {started}\nfinished: {machine()}\n")
