@@ -60,18 +60,21 @@ import subprocess
 import sys
 import time
 
-# What fitted in one session on the shared 2-core machine (relax takes 1-10 min per pass at 256²).
-DEFAULT_RUNS = "256:3,hard_shadow@512:1"
+# What fitted in one session on the shared 2-core machine (relax takes 0.5-2.5 min per pass at 256², 13 min at 1024²).
+DEFAULT_RUNS = "256:3,512:2,hard_shadow@1024:1"
+# Beyond 1024² so that the adaptive errors are bracketed; hard_shadow's K >= 2 needs 4096².
+DEFAULT_SWEEP = "128,192,256,384,512,768,1024,1536,2048,hard_shadow@3072,hard_shadow@4096"
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 MAKEFILE = ROOT / "scripts" / "lightmap.mk"
-METRICS = ["rmse", "relative_rmse", "p99", "rmse_transition", "p99_transition", "rmse_elsewhere",
+METRICS = ["rmse", "relative_rmse", "mean_abs", "p99", "rmse_transition", "mean_abs_transition", "p99_transition",
+           "rmse_elsewhere",
            "transition_points", "density_transition", "density_elsewhere",
            "density_ratio_transition", "density_ratio_elsewhere", "rmse_ratio_transition", "rmse_ratio_all"]
 RUN_FIELDS = ["scene", "resolution", "texels", "method", "passes", "status", "seconds", "cpu_seconds"] + METRICS
 SWEEP_FIELDS = ["scene", "resolution", "texels", "status", "seconds", "cpu_seconds", "rmse", "rmse_transition",
-                "density_transition"]
+                "mean_abs", "mean_abs_transition", "p99_transition", "density_transition"]
 EQUAL_FIELDS = ["scene", "resolution", "passes", "metric", "adaptive_rmse", "standard_texels_for_equal_error",
-                "texel_ratio", "note"]
+                "texel_ratio", "note", "fit_exponent", "fit_texels", "fit_ratio"]
 STAGE_FIELDS = ["scene", "resolution", "stage", "seconds", "cpu_seconds", "peak_rss_kib"]
 SCENE_FIELDS = ["scene", "resolution", "status", "transition_points", "density_standard_transition",
                 "density_adaptive_transition", "density_ratio_transition", "density_ratio_elsewhere",
@@ -160,8 +163,10 @@ def run_tool(command):
 def metrics(doc):
     """The CSV's metric columns from one evaluate JSON (layout 0, and the comparison when present)."""
     layout, comparison = doc["layouts"][0], doc.get("comparison", {})
-    return dict(rmse=layout["all"]["rmse"], relative_rmse=layout["all"]["relative_rmse"], p99=layout["all"]["p99"],
-                rmse_transition=layout["transition"]["rmse"], p99_transition=layout["transition"]["p99"],
+    return dict(rmse=layout["all"]["rmse"], relative_rmse=layout["all"]["relative_rmse"],
+                mean_abs=layout["all"]["mean_abs"], p99=layout["all"]["p99"],
+                rmse_transition=layout["transition"]["rmse"], mean_abs_transition=layout["transition"]["mean_abs"],
+                p99_transition=layout["transition"]["p99"],
                 rmse_elsewhere=layout["elsewhere"]["rmse"], transition_points=doc["transition_points"],
                 density_transition=layout["texel_density"]["transition"],
                 density_elsewhere=layout["texel_density"]["elsewhere"],
@@ -223,6 +228,21 @@ def equal_error_texels(sweep, target):
     return None, f"standard error stays above it up to {sweep[-1][0]} texels" if sweep else "no sweep"
 
 
+def power_law_texels(sweep, target):
+    """Texels at which a least-squares fit rmse = c * texels^b over the whole sweep reaches `target`.
+
+    Steadier than interpolating between neighbours where the standard error is bumpy (the chart borders'
+    alignment with the shadows changes with the resolution). Returns (texels or None, b or None)."""
+    if len(sweep) < 2:
+        return None, None
+    xs, ys = [math.log(t) for t, _ in sweep], [math.log(e) for _, e in sweep]
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+    if b >= 0:
+        return None, b
+    return math.exp(mx + (math.log(target) - my) / b), b
+
+
 def equal_error_rows(run_rows, sweep_rows):
     rows = []
     for row in run_rows:
@@ -234,10 +254,14 @@ def equal_error_rows(run_rows, sweep_rows):
             if not row.get(metric):
                 continue
             texels, note = equal_error_texels(sweep, row[metric])
+            fit, exponent = power_law_texels(sweep, row[metric])
             rows.append(dict(scene=row["scene"], resolution=row["resolution"], passes=row["passes"],
                              metric=metric, adaptive_rmse=row[metric],
                              standard_texels_for_equal_error=round(texels) if texels else "",
-                             texel_ratio=round(texels / row["texels"], 3) if texels else "", note=note))
+                             texel_ratio=round(texels / row["texels"], 3) if texels else "", note=note,
+                             fit_exponent=round(exponent, 3) if exponent is not None else "",
+                             fit_texels=round(fit) if fit else "",
+                             fit_ratio=round(fit / row["texels"], 3) if fit else ""))
     return rows
 
 
@@ -349,10 +373,12 @@ def summary(run_rows, sweep_rows, equal_rows, scene_rows, stage_rows):
           f"{number(r.get('density_transition'), 4)} ({number(r.get('density_ratio_transition'))})",
           r["status"]] for r in run_rows])
     equal = markdown_table(
-        ["scene", "adaptive", "K", "error measure", "adaptive RMSE lx", "standard texels for it", "ratio", "note"],
+        ["scene", "adaptive", "K", "error measure", "adaptive RMSE lx", "standard texels for it", "ratio",
+         "ratio by power-law fit (exponent)", "note"],
         [[r["scene"], f"{r['resolution']}²", r["passes"], r["metric"], number(r["adaptive_rmse"]),
-          r["standard_texels_for_equal_error"] or "–", number(r["texel_ratio"] or None, 3, "×"), r["note"]]
-         for r in equal_rows])
+          r["standard_texels_for_equal_error"] or "–", number(r["texel_ratio"] or None, 3, "×"),
+          f"{number(r['fit_ratio'] or None, 3, '×')} ({number(r['fit_exponent'] or None)})",
+          r["note"]] for r in equal_rows])
     scenes = markdown_table(
         ["scene", "transition points", "texels/m² at transitions, standard → adaptive", "elsewhere ×",
          "RMSE at transitions ×", "RMSE overall ×", "status"],
@@ -398,6 +424,17 @@ def parse_run(text):
     return scene or None, res, passes
 
 
+def parse_sweep(text):
+    """'[SCENE@]RES' -> (SCENE or None, RES)."""
+    scene, _, res = text.rpartition("@")
+    return scene or None, int(res)
+
+
+def sweep_of(sweep, scene):
+    """The --sweep resolutions that apply to one scene."""
+    return [res for only, res in sweep if only in (None, scene)]
+
+
 def runs_of(runs, scene):
     """(RES, K) of the runs that apply to one scene."""
     return [(res, passes) for only, res, passes in runs if only in (None, scene)]
@@ -413,7 +450,8 @@ def parse_args():
     p.add_argument("--scenes", default="hard_shadow,soft_shadow,small_occluders,demo")
     p.add_argument("--runs", default=DEFAULT_RUNS,
                    help="[SCENE@]RES:K, comma-separated: resolution and most passes, for every scene or one")
-    p.add_argument("--sweep", default="128,192,256,384,512,768,1024", help="standard layout resolutions")
+    p.add_argument("--sweep", default=DEFAULT_SWEEP,
+                   help="[SCENE@]RES, comma-separated: standard layout resolutions, for every scene or one")
     p.add_argument("--pictures", default="all", help="scenes to picture, 'all' for scenes/*.gltf, '' for none")
     p.add_argument("--picture-resolution", type=int, default=256, help="resolution of the --pictures runs")
     p.add_argument("--points", type=int, default=40000, help="evaluate's surface points")
@@ -425,7 +463,7 @@ def parse_args():
     a.bin, a.work = a.bin.resolve(), a.work.resolve()
     a.scenes = [s for s in a.scenes.split(",") if s]
     a.runs = [parse_run(r) for r in a.runs.split(",") if r]
-    a.sweep = [int(r) for r in a.sweep.split(",") if r]
+    a.sweep = [parse_sweep(r) for r in a.sweep.split(",") if r]
     a.pictures = sorted(p.stem for p in (ROOT / "scenes").glob("*.gltf")) if a.pictures == "all" \
         else [s for s in a.pictures.split(",") if s]
     return a
@@ -446,7 +484,7 @@ def main():
             stage_rows += stages
     sweep_rows = [next(r for r in run_rows if r["scene"] == scene and r["resolution"] == res and r["passes"] == 0)
                   if res in dict(runs_of(a.runs, scene)) else run_standard(Pipeline(a, scene, res))
-                  for scene in a.scenes for res in a.sweep]
+                  for scene in a.scenes for res in sweep_of(a.sweep, scene)]
     scene_rows = [picture_row(Pipeline(a, scene, a.picture_resolution), a.images) for scene in a.pictures]
     equal_rows = equal_error_rows(run_rows, sweep_rows)
     # Only the experiments that ran: a partial rerun (say --pictures '') keeps the other CSVs.
