@@ -12,14 +12,20 @@ is the whole benchmark; it means
   scripts/bench/evaluate/pipeline_bench.py --bin build/bin --work build/bench/pipeline \
       --results docs/benchmarks --images docs/images \
       --scenes hard_shadow,soft_shadow,small_occluders,demo \
-      --runs 256:3,hard_shadow@512:1 \
-      --sweep 128,192,256,384,512,768,1024 --pictures all --picture-resolution 256 --points 40000
+      --runs 256:3,512:2,hard_shadow@1024:1 \
+      --sweep 128,192,256,384,512,768,1024,1536,2048,hard_shadow@3072,hard_shadow@4096 \
+      --pictures all --picture-resolution 256 --points 40000 --samples 64 --reference-samples 64
 
-and takes about 80 min from scratch on the shared 2-core machine at load
-10-16, 95 % of it in relax: per scene at 256^2 with K = 3, hard_shadow 5.5 min,
-soft_shadow 26 min, small_occluders 19.5 min, demo 15 min; hard_shadow at 512^2
-with K = 1 7 min; the standard sweep 2 min, the six other scenes' pictures
-3 min, scoring 1 min (docs/benchmarks.md has the time of every stage).
+and takes about 70 min from scratch on the shared 2-core machine at load
+5-12, most of it in relax: per scene at 256^2 with K = 3, 2.5-4.5 min; at
+512^2 with K = 2, about 8 min; hard_shadow at 1024^2 with K = 1, 13 min; the
+standard sweep 6 min (docs/benchmarks.md has the time of every stage).
+The soft-shadow sweep above the noise floor is the same script on one scene
+with its own --work and --results:
+
+  scripts/bench/evaluate/pipeline_bench.py --scenes soft_shadow --samples 1024 --reference-samples 1024 \
+      --runs 256:2,512:1 --sweep 128,192,256,384,512,768,1024,1536,2048 --pictures= \
+      --work build/bench/soft-s1024 --results docs/benchmarks/soft_shadow_1024spp
 
 Experiments, each one CSV in --results:
 - standard_vs_adaptive.csv: per scene and [SCENE@]RES:K of --runs, the standard
@@ -30,14 +36,17 @@ Experiments, each one CSV in --results:
   every stage's time and peak memory.
 - standard_sweep.csv and equal_error.csv: the standard layout at every
   --sweep resolution, and the texel count at which its error (at transitions,
-  and overall) equals each adaptive result's, interpolated log-log between
-  sweep points, as a ratio to the adaptive texel count.
+  and overall) equals each adaptive result's, as a ratio to the adaptive
+  texel count: interpolated log-log between the sweep points that bracket
+  it, and from a power-law fit over the whole sweep.
 - scenes.csv: every --pictures scene at --picture-resolution after one
   pass, with its side-by-side picture copied to --images as
   SCENE-compare.png (scripts/pictures; the texel grid is in --work's
   SCENE-RES/texels.png).
 Plots in --results: error_vs_texels.png, error_vs_time.png; summary.md holds
-every table in markdown; machine.txt the date, CPU and load.
+every table in markdown; machine.txt the date, CPU and load. Only the
+experiments that ran are written, so a partial run (--pictures= or --runs=)
+keeps the other CSVs.
 
 Every lightmap comes from scripts/lightmap.mk (EFFECTS=direct, pipeline
 defaults) in --work/SCENE-RES and is scored after compose's gutter fill, in
@@ -255,6 +264,8 @@ def equal_error_rows(run_rows, sweep_rows):
                 continue
             texels, note = equal_error_texels(sweep, row[metric])
             fit, exponent = power_law_texels(sweep, row[metric])
+            if fit and fit > sweep[-1][0]:
+                note = "; ".join(filter(None, [note, "fit extrapolated beyond the sweep"]))
             rows.append(dict(scene=row["scene"], resolution=row["resolution"], passes=row["passes"],
                              metric=metric, adaptive_rmse=row[metric],
                              standard_texels_for_equal_error=round(texels) if texels else "",
