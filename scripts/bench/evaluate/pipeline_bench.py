@@ -13,7 +13,7 @@ is the whole benchmark; it means
       --results docs/benchmarks --images docs/images \
       --scenes hard_shadow,soft_shadow,small_occluders,demo \
       --runs 256:3,512:2,hard_shadow@1024:1 \
-      --sweep 128,192,256,384,512,768,1024,1536,2048,hard_shadow@3072,hard_shadow@4096 \
+      --sweep 128,192,256,384,512,768,1024,1536,2048,hard_shadow@3072,hard_shadow@4096,demo@3072,demo@4096 \
       --pictures all --picture-resolution 256 --points 40000 --samples 64 --reference-samples 64
 
 and takes about 70 min from scratch on the shared 2-core machine at load
@@ -71,8 +71,8 @@ import time
 
 # What fitted in one session on the shared 2-core machine (relax takes 0.5-2.5 min per pass at 256², 13 min at 1024²).
 DEFAULT_RUNS = "256:3,512:2,hard_shadow@1024:1"
-# Beyond 1024² so that the adaptive errors are bracketed; hard_shadow's K >= 2 needs 4096².
-DEFAULT_SWEEP = "128,192,256,384,512,768,1024,1536,2048,hard_shadow@3072,hard_shadow@4096"
+# Beyond 1024² so that the adaptive errors are bracketed; K >= 2 on hard_shadow and the demo needs 4096².
+DEFAULT_SWEEP = "128,192,256,384,512,768,1024,1536,2048,hard_shadow@3072,hard_shadow@4096,demo@3072,demo@4096"
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 MAKEFILE = ROOT / "scripts" / "lightmap.mk"
 METRICS = ["rmse", "relative_rmse", "mean_abs", "p99", "rmse_transition", "mean_abs_transition", "p99_transition",
