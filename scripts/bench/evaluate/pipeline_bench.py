@@ -12,14 +12,20 @@ is the whole benchmark; it means
   scripts/bench/evaluate/pipeline_bench.py --bin build/bin --work build/bench/pipeline \
       --results docs/benchmarks --images docs/images \
       --scenes hard_shadow,soft_shadow,small_occluders,demo \
-      --runs 256:3,hard_shadow@512:1 \
-      --sweep 128,192,256,384,512,768,1024 --pictures all --picture-resolution 256 --points 40000
+      --runs 256:3,512:2,hard_shadow@1024:1 \
+      --sweep 128,192,256,384,512,768,1024,1536,2048,hard_shadow@3072,hard_shadow@4096,demo@3072,demo@4096 \
+      --pictures all --picture-resolution 256 --points 40000 --samples 64 --reference-samples 64
 
-and takes about 80 min from scratch on the shared 2-core machine at load
-10-16, 95 % of it in relax: per scene at 256^2 with K = 3, hard_shadow 5.5 min,
-soft_shadow 26 min, small_occluders 19.5 min, demo 15 min; hard_shadow at 512^2
-with K = 1 7 min; the standard sweep 2 min, the six other scenes' pictures
-3 min, scoring 1 min (docs/benchmarks.md has the time of every stage).
+and takes about 70 min from scratch on the shared 2-core machine at load
+5-12, most of it in relax: per scene at 256^2 with K = 3, 2.5-4.5 min; at
+512^2 with K = 2, about 8 min; hard_shadow at 1024^2 with K = 1, 13 min; the
+standard sweep 6 min (docs/benchmarks.md has the time of every stage).
+The soft-shadow sweep above the noise floor is the same script on one scene
+with its own --work and --results:
+
+  scripts/bench/evaluate/pipeline_bench.py --scenes soft_shadow --samples 1024 --reference-samples 1024 \
+      --runs 256:2,512:1 --sweep 128,192,256,384,512,768,1024,1536,2048 --pictures= \
+      --work build/bench/soft-s1024 --results docs/benchmarks/soft_shadow_1024spp
 
 Experiments, each one CSV in --results:
 - standard_vs_adaptive.csv: per scene and [SCENE@]RES:K of --runs, the standard
@@ -30,14 +36,17 @@ Experiments, each one CSV in --results:
   every stage's time and peak memory.
 - standard_sweep.csv and equal_error.csv: the standard layout at every
   --sweep resolution, and the texel count at which its error (at transitions,
-  and overall) equals each adaptive result's, interpolated log-log between
-  sweep points, as a ratio to the adaptive texel count.
+  and overall) equals each adaptive result's, as a ratio to the adaptive
+  texel count: interpolated log-log between the sweep points that bracket
+  it, and from a power-law fit over the whole sweep.
 - scenes.csv: every --pictures scene at --picture-resolution after one
   pass, with its side-by-side picture copied to --images as
   SCENE-compare.png (scripts/pictures; the texel grid is in --work's
   SCENE-RES/texels.png).
 Plots in --results: error_vs_texels.png, error_vs_time.png; summary.md holds
-every table in markdown; machine.txt the date, CPU and load.
+every table in markdown; machine.txt the date, CPU and load. Only the
+experiments that ran are written, so a partial run (--pictures= or --runs=)
+keeps the other CSVs.
 
 Every lightmap comes from scripts/lightmap.mk (EFFECTS=direct, pipeline
 defaults) in --work/SCENE-RES and is scored after compose's gutter fill, in
@@ -60,18 +69,21 @@ import subprocess
 import sys
 import time
 
-# What fitted in one session on the shared 2-core machine (relax takes 1-10 min per pass at 256²).
-DEFAULT_RUNS = "256:3,hard_shadow@512:1"
+# What fitted in one session on the shared 2-core machine (relax takes 0.5-2.5 min per pass at 256², 13 min at 1024²).
+DEFAULT_RUNS = "256:3,512:2,hard_shadow@1024:1"
+# Beyond 1024² so that the adaptive errors are bracketed; K >= 2 on hard_shadow and the demo needs 4096².
+DEFAULT_SWEEP = "128,192,256,384,512,768,1024,1536,2048,hard_shadow@3072,hard_shadow@4096,demo@3072,demo@4096"
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 MAKEFILE = ROOT / "scripts" / "lightmap.mk"
-METRICS = ["rmse", "relative_rmse", "p99", "rmse_transition", "p99_transition", "rmse_elsewhere",
+METRICS = ["rmse", "relative_rmse", "mean_abs", "p99", "rmse_transition", "mean_abs_transition", "p99_transition",
+           "rmse_elsewhere",
            "transition_points", "density_transition", "density_elsewhere",
            "density_ratio_transition", "density_ratio_elsewhere", "rmse_ratio_transition", "rmse_ratio_all"]
-RUN_FIELDS = ["scene", "resolution", "texels", "method", "passes", "status", "seconds"] + METRICS
-SWEEP_FIELDS = ["scene", "resolution", "texels", "status", "seconds", "rmse", "rmse_transition",
-                "density_transition"]
+RUN_FIELDS = ["scene", "resolution", "texels", "method", "passes", "status", "seconds", "cpu_seconds"] + METRICS
+SWEEP_FIELDS = ["scene", "resolution", "texels", "status", "seconds", "cpu_seconds", "rmse", "rmse_transition",
+                "mean_abs", "mean_abs_transition", "p99_transition", "density_transition"]
 EQUAL_FIELDS = ["scene", "resolution", "passes", "metric", "adaptive_rmse", "standard_texels_for_equal_error",
-                "texel_ratio", "note"]
+                "texel_ratio", "note", "fit_exponent", "fit_texels", "fit_ratio"]
 STAGE_FIELDS = ["scene", "resolution", "stage", "seconds", "cpu_seconds", "peak_rss_kib"]
 SCENE_FIELDS = ["scene", "resolution", "status", "transition_points", "density_standard_transition",
                 "density_adaptive_transition", "density_ratio_transition", "density_ratio_elsewhere",
@@ -97,6 +109,7 @@ class Pipeline:
         done = subprocess.run(["make", "--no-print-directory", "-s", "-f", str(MAKEFILE),
                                f"SCENE={self.scene_path}", f"OUT={self.out}", f"BIN={self.args.bin}",
                                f"RESOLUTION={self.resolution}", f"PASSES={max(passes, 1)}", "EFFECTS=direct",
+                               f"SAMPLES={self.args.samples}",
                                str(self.out / target)], capture_output=True, text=True)
         if done.returncode == 0:
             return None
@@ -108,12 +121,16 @@ class Pipeline:
         folder = self.out / ".stages"
         return {p.stem: json.loads(p.read_text()) for p in folder.glob("*.json")} if folder.is_dir() else {}
 
-    def seconds_up_to(self, k):
-        """Run time of the pipeline up to pass k's lightmap: unwrap, bake, then k times wavelet..bake."""
+    def seconds_up_to(self, k, clock="seconds"):
+        """Run time of the pipeline up to pass k's lightmap: unwrap, bake, then k times wavelet..bake.
+
+        clock: "seconds" (wall) or "cpu_seconds" (user + system, all threads)."""
         names = ["unwrap", "bake-pass0"] + [f"{s}{j}" for j in range(1, k + 1)
                                               for s in ("wavelet", "relax", "remap", "bake-pass")]
         stages = self.stages()
-        return round(sum(stages[n]["seconds"] for n in names), 3) if all(n in stages for n in names) else None
+        if not all(clock in stages.get(n, {}) for n in names):
+            return None
+        return round(sum(stages[n][clock] for n in names), 3)
 
     def filled(self, k):
         """Pass k's lightmap after compose's gutter fill, in float.
@@ -129,11 +146,12 @@ class Pipeline:
 
     def evaluate(self, k):
         """evaluate's JSON for pass k's layout and filled lightmap, against the standard layout when k > 0."""
-        result = self.out / f"evaluate{k}-{self.args.points}.json"
+        result = self.out / f"evaluate{k}-{self.args.points}-r{self.args.reference_samples}.json"
         maps = [self.filled(k)] + ([self.filled(0)] if k > 0 else [])
         if not is_fresh(result, [self.args.bin / "evaluate", self.layout(k), self.layout(0)] + maps):
             command = [str(self.args.bin / "evaluate"), str(self.scene_path), str(self.layout(k)), str(maps[0]),
-                       "--points", str(self.args.points), "--json", str(result), "--quiet"]
+                       "--points", str(self.args.points), "--reference-samples", str(self.args.reference_samples),
+                       "--json", str(result), "--quiet"]
             run_tool(command + (["--compare", str(self.layout(0)), str(maps[1])] if k > 0 else []))
         return json.loads(result.read_text())
 
@@ -154,8 +172,10 @@ def run_tool(command):
 def metrics(doc):
     """The CSV's metric columns from one evaluate JSON (layout 0, and the comparison when present)."""
     layout, comparison = doc["layouts"][0], doc.get("comparison", {})
-    return dict(rmse=layout["all"]["rmse"], relative_rmse=layout["all"]["relative_rmse"], p99=layout["all"]["p99"],
-                rmse_transition=layout["transition"]["rmse"], p99_transition=layout["transition"]["p99"],
+    return dict(rmse=layout["all"]["rmse"], relative_rmse=layout["all"]["relative_rmse"],
+                mean_abs=layout["all"]["mean_abs"], p99=layout["all"]["p99"],
+                rmse_transition=layout["transition"]["rmse"], mean_abs_transition=layout["transition"]["mean_abs"],
+                p99_transition=layout["transition"]["p99"],
                 rmse_elsewhere=layout["elsewhere"]["rmse"], transition_points=doc["transition_points"],
                 density_transition=layout["texel_density"]["transition"],
                 density_elsewhere=layout["texel_density"]["elsewhere"],
@@ -173,7 +193,8 @@ def scored_row(pipeline, k, failure):
         row.update(metrics(pipeline.evaluate(k)))
     except RuntimeError as e:
         return dict(row, status="failed: " + str(e))
-    return dict(row, status="ok", seconds=pipeline.seconds_up_to(k))
+    return dict(row, status="ok", seconds=pipeline.seconds_up_to(k),
+                cpu_seconds=pipeline.seconds_up_to(k, "cpu_seconds"))
 
 
 def run_adaptive(pipeline, passes):
@@ -216,6 +237,21 @@ def equal_error_texels(sweep, target):
     return None, f"standard error stays above it up to {sweep[-1][0]} texels" if sweep else "no sweep"
 
 
+def power_law_texels(sweep, target):
+    """Texels at which a least-squares fit rmse = c * texels^b over the whole sweep reaches `target`.
+
+    Steadier than interpolating between neighbours where the standard error is bumpy (the chart borders'
+    alignment with the shadows changes with the resolution). Returns (texels or None, b or None)."""
+    if len(sweep) < 2:
+        return None, None
+    xs, ys = [math.log(t) for t, _ in sweep], [math.log(e) for _, e in sweep]
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+    if b >= 0:
+        return None, b
+    return math.exp(mx + (math.log(target) - my) / b), b
+
+
 def equal_error_rows(run_rows, sweep_rows):
     rows = []
     for row in run_rows:
@@ -227,10 +263,16 @@ def equal_error_rows(run_rows, sweep_rows):
             if not row.get(metric):
                 continue
             texels, note = equal_error_texels(sweep, row[metric])
+            fit, exponent = power_law_texels(sweep, row[metric])
+            if fit and fit > sweep[-1][0]:
+                note = "; ".join(filter(None, [note, "fit extrapolated beyond the sweep"]))
             rows.append(dict(scene=row["scene"], resolution=row["resolution"], passes=row["passes"],
                              metric=metric, adaptive_rmse=row[metric],
                              standard_texels_for_equal_error=round(texels) if texels else "",
-                             texel_ratio=round(texels / row["texels"], 3) if texels else "", note=note))
+                             texel_ratio=round(texels / row["texels"], 3) if texels else "", note=note,
+                             fit_exponent=round(exponent, 3) if exponent is not None else "",
+                             fit_texels=round(fit) if fit else "",
+                             fit_ratio=round(fit / row["texels"], 3) if fit else ""))
     return rows
 
 
@@ -260,7 +302,7 @@ def plot(results, run_rows, sweep_rows):
     except ImportError:
         log("no plots: matplotlib is missing (apt-get install python3-matplotlib)")
         return
-    scenes = sorted({r["scene"] for r in run_rows})
+    scenes = sorted({r["scene"] for r in run_rows + sweep_rows})
     if not scenes:
         return
     for x_key, x_label, name in (("texels", "texels", "error_vs_texels.png"),
@@ -306,12 +348,12 @@ def markdown_table(header, rows):
     return "\n".join(lines + ["| " + " | ".join(map(str, row)) + " |" for row in rows])
 
 
-def stage_table(stage_rows):
-    """One row per scene and resolution: seconds per stage, passes 1, 2, ... joined by ' / '."""
+def stage_table(stage_rows, clock="seconds"):
+    """One row per scene and resolution: `clock` seconds per stage, passes 1, 2, ... joined by ' / '."""
     table = []
     for key in dict.fromkeys((r["scene"], r["resolution"]) for r in stage_rows):
         stages = {r["stage"]: r for r in stage_rows if (r["scene"], r["resolution"]) == key}
-        seconds = lambda name: number(stages[name]["seconds"], 3) if name in stages else "–"
+        seconds = lambda name: number(stages[name].get(clock), 3) if name in stages else "–"
         passes = sorted(int(n[len("relax"):]) for n in stages if n.startswith("relax"))
         per_pass = lambda stage: " / ".join(seconds(f"{stage}{k}") for k in passes)
         table.append([key[0], f"{key[1]}²", seconds("unwrap"), seconds("bake-pass0"), per_pass("wavelet"),
@@ -334,18 +376,20 @@ def sweep_table(sweep_rows):
 def summary(run_rows, sweep_rows, equal_rows, scene_rows, stage_rows):
     """The results as markdown tables (summary.md), to paste into docs/benchmarks.md."""
     runs = markdown_table(
-        ["scene", "texels", "K", "run time s", "RMSE at transitions lx (× standard)", "RMSE overall lx (×)",
+        ["scene", "texels", "K", "run time s", "CPU s", "RMSE at transitions lx (× standard)", "RMSE overall lx (×)",
          "texels/m² at transitions (×)", "status"],
-        [[r["scene"], f"{r['resolution']}²", r["passes"], number(r.get("seconds"), 4),
+        [[r["scene"], f"{r['resolution']}²", r["passes"], number(r.get("seconds"), 4), number(r.get("cpu_seconds"), 4),
           f"{number(r.get('rmse_transition'))} ({number(r.get('rmse_ratio_transition'))})",
           f"{number(r.get('rmse'))} ({number(r.get('rmse_ratio_all'))})",
           f"{number(r.get('density_transition'), 4)} ({number(r.get('density_ratio_transition'))})",
           r["status"]] for r in run_rows])
     equal = markdown_table(
-        ["scene", "adaptive", "K", "error measure", "adaptive RMSE lx", "standard texels for it", "ratio", "note"],
+        ["scene", "adaptive", "K", "error measure", "adaptive RMSE lx", "standard texels for it", "ratio",
+         "ratio by power-law fit (exponent)", "note"],
         [[r["scene"], f"{r['resolution']}²", r["passes"], r["metric"], number(r["adaptive_rmse"]),
-          r["standard_texels_for_equal_error"] or "–", number(r["texel_ratio"] or None, 3, "×"), r["note"]]
-         for r in equal_rows])
+          r["standard_texels_for_equal_error"] or "–", number(r["texel_ratio"] or None, 3, "×"),
+          f"{number(r['fit_ratio'] or None, 3, '×')} ({number(r['fit_exponent'] or None)})",
+          r["note"]] for r in equal_rows])
     scenes = markdown_table(
         ["scene", "transition points", "texels/m² at transitions, standard → adaptive", "elsewhere ×",
          "RMSE at transitions ×", "RMSE overall ×", "status"],
@@ -354,11 +398,14 @@ def summary(run_rows, sweep_rows, equal_rows, scene_rows, stage_rows):
           f" ({number(r.get('density_ratio_transition'))}×)", number(r.get("density_ratio_elsewhere")),
           number(r.get("rmse_ratio_transition")), number(r.get("rmse_ratio_all")), r["status"]]
          for r in scene_rows])
-    stages = markdown_table(["scene", "texels", "unwrap", "bake", "wavelet", "relax", "remap", "bake again",
-                             "peak MiB"], stage_table(stage_rows))
-    return "\n\n".join(["## Standard against adaptive", runs, "## Standard sweep",
-                         markdown_table(*sweep_table(sweep_rows)), "## Texels for equal error", equal,
-                         "## Every scene, one pass", scenes, "## Seconds per stage (pass 1 / 2 / 3)", stages]) + "\n"
+    stage_header = ["scene", "texels", "unwrap", "bake", "wavelet", "relax", "remap", "bake again", "peak MiB"]
+    stages, cpu = (markdown_table(stage_header, stage_table(stage_rows, clock)) for clock in ("seconds", "cpu_seconds"))
+    sections = [("## Standard against adaptive", runs, run_rows),
+                ("## Standard sweep", markdown_table(*sweep_table(sweep_rows)), sweep_rows),
+                ("## Texels for equal error", equal, equal_rows), ("## Every scene, one pass", scenes, scene_rows),
+                ("## Wall seconds per stage (pass 1 / 2 / 3)", stages, stage_rows),
+                ("## CPU seconds per stage (pass 1 / 2 / 3)", cpu, stage_rows)]
+    return "\n\n".join(part for title, table, rows in sections if rows for part in (title, table)) + "\n"
 
 
 def write_csv(path, fields, rows):
@@ -388,6 +435,17 @@ def parse_run(text):
     return scene or None, res, passes
 
 
+def parse_sweep(text):
+    """'[SCENE@]RES' -> (SCENE or None, RES)."""
+    scene, _, res = text.rpartition("@")
+    return scene or None, int(res)
+
+
+def sweep_of(sweep, scene):
+    """The --sweep resolutions that apply to one scene."""
+    return [res for only, res in sweep if only in (None, scene)]
+
+
 def runs_of(runs, scene):
     """(RES, K) of the runs that apply to one scene."""
     return [(res, passes) for only, res, passes in runs if only in (None, scene)]
@@ -403,16 +461,20 @@ def parse_args():
     p.add_argument("--scenes", default="hard_shadow,soft_shadow,small_occluders,demo")
     p.add_argument("--runs", default=DEFAULT_RUNS,
                    help="[SCENE@]RES:K, comma-separated: resolution and most passes, for every scene or one")
-    p.add_argument("--sweep", default="128,192,256,384,512,768,1024", help="standard layout resolutions")
+    p.add_argument("--sweep", default=DEFAULT_SWEEP,
+                   help="[SCENE@]RES, comma-separated: standard layout resolutions, for every scene or one")
     p.add_argument("--pictures", default="all", help="scenes to picture, 'all' for scenes/*.gltf, '' for none")
     p.add_argument("--picture-resolution", type=int, default=256, help="resolution of the --pictures runs")
     p.add_argument("--points", type=int, default=40000, help="evaluate's surface points")
+    p.add_argument("--reference-samples", type=int, default=64,
+                   help="evaluate's shadow rays per emissive triangle per point")
+    p.add_argument("--samples", type=int, default=64, help="bake's samples per texel (SAMPLES of lightmap.mk)")
     p.add_argument("--fresh", action="store_true", help="delete --work first")
     a = p.parse_args()
     a.bin, a.work = a.bin.resolve(), a.work.resolve()
     a.scenes = [s for s in a.scenes.split(",") if s]
     a.runs = [parse_run(r) for r in a.runs.split(",") if r]
-    a.sweep = [int(r) for r in a.sweep.split(",") if r]
+    a.sweep = [parse_sweep(r) for r in a.sweep.split(",") if r]
     a.pictures = sorted(p.stem for p in (ROOT / "scenes").glob("*.gltf")) if a.pictures == "all" \
         else [s for s in a.pictures.split(",") if s]
     return a
@@ -433,14 +495,17 @@ def main():
             stage_rows += stages
     sweep_rows = [next(r for r in run_rows if r["scene"] == scene and r["resolution"] == res and r["passes"] == 0)
                   if res in dict(runs_of(a.runs, scene)) else run_standard(Pipeline(a, scene, res))
-                  for scene in a.scenes for res in a.sweep]
+                  for scene in a.scenes for res in sweep_of(a.sweep, scene)]
     scene_rows = [picture_row(Pipeline(a, scene, a.picture_resolution), a.images) for scene in a.pictures]
-    write_csv(a.results / "standard_vs_adaptive.csv", RUN_FIELDS, run_rows)
-    write_csv(a.results / "stage_times.csv", STAGE_FIELDS, stage_rows)
-    write_csv(a.results / "standard_sweep.csv", SWEEP_FIELDS, sweep_rows)
     equal_rows = equal_error_rows(run_rows, sweep_rows)
-    write_csv(a.results / "equal_error.csv", EQUAL_FIELDS, equal_rows)
-    write_csv(a.results / "scenes.csv", SCENE_FIELDS, scene_rows)
+    # Only the experiments that ran: a partial rerun (say --pictures '') keeps the other CSVs.
+    for name, fields, rows in (("standard_vs_adaptive.csv", RUN_FIELDS, run_rows),
+                               ("stage_times.csv", STAGE_FIELDS, stage_rows),
+                               ("standard_sweep.csv", SWEEP_FIELDS, sweep_rows),
+                               ("equal_error.csv", EQUAL_FIELDS, equal_rows),
+                               ("scenes.csv", SCENE_FIELDS, scene_rows)):
+        if rows:
+            write_csv(a.results / name, fields, rows)
     plot(a.results, run_rows, sweep_rows)
     (a.results / "summary.md").write_text(summary(run_rows, sweep_rows, equal_rows, scene_rows, stage_rows))
     (a.results / "machine.txt").write_text(f"started: {started}\nfinished: {machine()}\n")
