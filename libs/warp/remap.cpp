@@ -25,7 +25,7 @@ std::vector<check::UvMesh> lightmap_views(const scene::Scene& s) {
 MatrixX2d mapped(const WarpGrid& warp, const MatrixX2d& uv) {
   MatrixX2d out(uv.rows(), 2);
   tbb::parallel_for(Eigen::Index(0), uv.rows(), [&](Eigen::Index v) {
-    out.row(v) = warp.map(uv.row(v).transpose()).transpose();
+    out.row(v) = remapped_uv(warp, uv.row(v).transpose()).transpose();
   });
   return out;
 }
@@ -232,6 +232,14 @@ RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const 
 }
 
 }  // namespace
+
+Eigen::Vector2d remapped_uv(const WarpGrid& warp, const Eigen::Vector2d& uv) {
+  const Eigen::Vector2d w = warp.map(uv);
+  // Per coordinate and through scalars: Eigen's cast<float>().cast<double>()
+  // compiled to no rounding at all here.
+  auto stored = [](double warped, double old) { return warped == old ? old : double(float(warped)); };
+  return {stored(w.x(), uv.x()), stored(w.y(), uv.y())};
+}
 
 RemapResult remap_scene(const scene::Scene& scene, const WarpGrid& warp, const RemapOptions& options) {
   RemapResult result = remap_rounds(scene, warp, options);

@@ -60,6 +60,12 @@ struct RemapResult {
   RemapReport report;
 };
 
+/// Where remap sends old lightmap UV `uv`: warp.map(uv) rounded to float32,
+/// as a glTF file stores it, so that what remap validates is what it writes
+/// (two charts 1.999 texels apart in double were 1.998998 apart in the
+/// file). A coordinate the warp leaves in place stays bit for bit.
+Eigen::Vector2d remapped_uv(const WarpGrid& warp, const Eigen::Vector2d& uv);
+
 /// Remaps every mesh of `scene` that has lightmap UVs through `warp`, whose
 /// cells are the atlas texels (the caller checks the resolution). Throws
 /// lm::Error("<scene.source_path>: ...") when the remapped layout does not

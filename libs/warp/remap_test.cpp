@@ -15,6 +15,9 @@ namespace {
 using testing::grid_mesh;
 using testing::scene_of;
 
+// remap stores UVs as float32 (remapped_uv): within half a float ulp of 1.
+constexpr double kFloatUv = 0x1.0p-24;
+
 bool same_bytes(const scene::MatrixX2d& a, const scene::MatrixX2d& b) {
   return a.rows() == b.rows() && std::memcmp(a.data(), b.data(), sizeof(double) * std::size_t(a.size())) == 0;
 }
@@ -63,15 +66,15 @@ TEST(RemapScene, AffineWarpGivesTheAnalyticUvsAndDensity) {
     ASSERT_EQ(after.UV1.rows(), before.UV1.rows());
     for (Eigen::Index v = 0; v < before.UV1.rows(); ++v) {
       const Eigen::Vector2d expected = A * before.UV1.row(v).transpose() + b;
-      EXPECT_LT((after.UV1.row(v).transpose() - expected).norm(), 1e-15);
+      EXPECT_LT((after.UV1.row(v).transpose() - expected).norm(), kFloatUv);
     }
     EXPECT_EQ(after.UV0, before.UV0);
     EXPECT_EQ(after.N, before.N);
   }
-  // Texel density scales by det A everywhere.
-  EXPECT_NEAR(r.report.density.min, A.determinant(), 1e-9);
-  EXPECT_NEAR(r.report.density.median, A.determinant(), 1e-9);
-  EXPECT_NEAR(r.report.density.max, A.determinant(), 1e-9);
+  // Texel density scales by det A everywhere (to the float rounding of the UVs).
+  EXPECT_NEAR(r.report.density.min, A.determinant(), 1e-5);
+  EXPECT_NEAR(r.report.density.median, A.determinant(), 1e-5);
+  EXPECT_NEAR(r.report.density.max, A.determinant(), 1e-5);
 }
 
 TEST(RemapScene, SeparableWarpGivesTheInterpolatedUvs) {
@@ -89,8 +92,8 @@ TEST(RemapScene, SeparableWarpGivesTheInterpolatedUvs) {
     const double u = in.meshes[0].UV1(v, 0), w = in.meshes[0].UV1(v, 1);
     const int i = std::min(R - 1, int(u * R)), j = std::min(R - 1, int(w * R));
     const double s = u * R - i, t = w * R - j;
-    EXPECT_NEAR(r.scene.meshes[0].UV1(v, 0), (1 - s) * gu(double(i) / R) + s * gu(double(i + 1) / R), 1e-15);
-    EXPECT_NEAR(r.scene.meshes[0].UV1(v, 1), (1 - t) * gv(double(j) / R) + t * gv(double(j + 1) / R), 1e-15);
+    EXPECT_NEAR(r.scene.meshes[0].UV1(v, 0), (1 - s) * gu(double(i) / R) + s * gu(double(i + 1) / R), kFloatUv);
+    EXPECT_NEAR(r.scene.meshes[0].UV1(v, 1), (1 - t) * gv(double(j) / R) + t * gv(double(j + 1) / R), kFloatUv);
   }
 }
 
@@ -220,7 +223,7 @@ TEST(RemapScene, CurvedWarpNearAGutterIsRefinedAndDampedOnlyAtTheGutter) {
     if ((uv - near_bump).norm() > 1e-12) continue;
     ++found;
     EXPECT_GT((warp.map(uv) - uv).norm() * 128, 1.0);
-    EXPECT_EQ(out.UV1.row(v).transpose(), warp.map(uv));
+    EXPECT_EQ(out.UV1.row(v).transpose(), remapped_uv(warp, uv));
   }
   EXPECT_EQ(found, 1);
 }
@@ -280,7 +283,7 @@ TEST(RemapScene, WarpThatSqueezesAGutterIsDampedThereAndValidates) {
     for (Eigen::Index v = 0; v < in.meshes[0].UV1.rows(); ++v) {
       const Eigen::Vector2d uv = in.meshes[0].UV1.row(v).transpose();
       if (uv.x() == 0.9) {
-        EXPECT_EQ(out.UV1.row(v).transpose(), squeeze.map(uv)) << "vertex " << v;
+        EXPECT_EQ(out.UV1.row(v).transpose(), remapped_uv(squeeze, uv)) << "vertex " << v;
       }
     }
   }
@@ -302,6 +305,16 @@ TEST(RemapScene, SameBytesAtOneAndTwoThreads) {
       EXPECT_EQ(one.F, two.F);
       EXPECT_TRUE(same_bytes(one.UV1, two.UV1));
     }
+  }
+}
+
+TEST(RemapScene, StoresTheUvsAFileHoldsSoItValidatesWhatItWrites) {
+  scene::Scene in = two_mesh_scene();
+  for (auto& mesh : in.meshes) mesh.UV1 = mesh.UV1.cast<float>().cast<double>();  // as read from a glTF file
+  const RemapResult r = remap_scene(in, testing::twist_warp(64, 1.0, 0.3, {0.5, 0.5}), {});
+  for (std::size_t i = 0; i < in.meshes.size(); ++i) {
+    const auto& uv = r.scene.meshes[i].UV1;
+    EXPECT_EQ(scene::MatrixX2d(uv.cast<float>().cast<double>()), uv) << "mesh " << i;
   }
 }
 
