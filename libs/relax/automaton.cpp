@@ -60,60 +60,88 @@ bool Automaton::keeps_gutter_width(const Shape& s, std::size_t c) const {
   return !(narrow_h && s.width_h < now.width_h) && !(narrow_v && s.width_v < now.width_v);
 }
 
-// The first s of 1, 1/2, ..., 2^-12 at which every cell passes. Cells that
-// failed at a larger s are tried first, on their own nodes only, so that a
-// full pass over the lattice is made only for an s they all pass.
-double Automaton::displace(const std::vector<double>& dx, const std::vector<double>& dy) {
+// The second buffer's nodes moved by s·(dx, dy) from the current ones.
+void Automaton::place_all(const std::vector<double>& dx, const std::vector<double>& dy, double s) {
   Lattice& L = L_;
   if (stale_) {
     ne_ = L.energy;
     stale_ = false;
   }
+  tbb::parallel_for(0, L.H + 1, [&](int j) {
+    for (int i = 0; i <= L.W; ++i) {
+      const std::size_t n = L.node(i, j);
+      nx_[n] = (L.kind[n] & kHoldX) ? L.x[n] : std::clamp(L.x[n] + s * dx[n], L.x0, L.x1);
+      ny_[n] = (L.kind[n] & kHoldY) ? L.y[n] : std::clamp(L.y[n] + s * dy[n], L.y0, L.y1);
+    }
+  });
+}
+
+// The cells that fail their check with the second buffer's nodes (their
+// shapes are left in the second buffer), in cell order.
+std::vector<std::size_t> Automaton::failing_placed_cells() {
+  Lattice& L = L_;
+  std::vector<std::vector<std::size_t>> failed_rows(static_cast<std::size_t>(L.H));
+  tbb::parallel_for(0, L.H, [&](int j) {
+    for (int i = 0; i < L.W; ++i) {
+      const std::size_t c = L.cell(i, j);
+      const Shape sh = cell_shape(L, nx_, ny_, i, j);
+      na_[c] = sh.area;
+      ns_[c] = sh.safe;
+      if (!cell_passes(sh, c)) failed_rows[std::size_t(j)].push_back(c);
+    }
+  });
+  std::vector<std::size_t> failed;
+  for (const auto& row : failed_rows) failed.insert(failed.end(), row.begin(), row.end());
+  return failed;
+}
+
+// Every node moves by s_n·(dx, dy) with s_n the first of 1, 1/2, ...,
+// 2^-kHalvings, then 0, at which all its cells pass: the nodes of a failing
+// cell have their step halved and the cells around them are checked again,
+// until every cell passes (at s_n = 0 the cell is as it was, and passed).
+void Automaton::displace(const std::vector<double>& dx, const std::vector<double>& dy) {
+  constexpr int kHalvings = 12;
+  Lattice& L = L_;
   const int W = L.W, H = L.H;
-  auto place = [&](std::size_t n, double s) {
-    nx_[n] = (L.kind[n] & kHoldX) ? L.x[n] : std::clamp(L.x[n] + s * dx[n], L.x0, L.x1);
-    ny_[n] = (L.kind[n] & kHoldY) ? L.y[n] : std::clamp(L.y[n] + s * dy[n], L.y0, L.y1);
-  };
-  auto corners = [&](std::size_t c) {
-    const int i = int(c % std::size_t(W)), j = int(c / std::size_t(W));
-    return std::array<std::size_t, 4>{L.node(i, j), L.node(i + 1, j), L.node(i + 1, j + 1), L.node(i, j + 1)};
-  };
-  auto passes = [&](std::size_t c) {
-    const Shape sh = cell_shape(L, nx_, ny_, int(c % std::size_t(W)), int(c / std::size_t(W)));
-    na_[c] = sh.area;
-    ns_[c] = sh.safe;
-    return cell_passes(sh, c);
-  };
-  std::vector<std::size_t> suspects;
-  for (int halvings = 0; halvings <= 12; ++halvings) {
-    const double s = std::ldexp(1.0, -halvings);
-    const bool suspect_fails = std::any_of(suspects.begin(), suspects.end(), [&](std::size_t c) {
-      for (const std::size_t n : corners(c)) place(n, s);
-      return !passes(c);
-    });
-    if (suspect_fails) continue;
-    tbb::parallel_for(0, H + 1, [&](int j) {
-      for (int i = 0; i <= W; ++i) place(L.node(i, j), s);
-    });
-    std::vector<std::vector<std::size_t>> failed_rows(static_cast<std::size_t>(H));
-    tbb::parallel_for(0, H, [&](int j) {
-      for (int i = 0; i < W; ++i)
-        if (!passes(L.cell(i, j))) failed_rows[std::size_t(j)].push_back(L.cell(i, j));
-    });
-    suspects.clear();
-    for (const auto& row : failed_rows) suspects.insert(suspects.end(), row.begin(), row.end());
-    if (suspects.empty()) {
-      mark_moved_tiles();
-      L.x = nx_;
-      L.y = ny_;
-      L.area = na_;
-      L.safe = ns_;
-      return s;
+  place_all(dx, dy, 1.0);
+  std::vector<std::size_t> failing = failing_placed_cells();
+  std::vector<std::uint8_t> halvings(L.nodes(), 0);
+  while (!failing.empty()) {
+    std::vector<std::size_t> nodes;
+    for (const std::size_t c : failing) {
+      const int i = int(c % std::size_t(W)), j = int(c / std::size_t(W));
+      for (const std::size_t n : {L.node(i, j), L.node(i + 1, j), L.node(i + 1, j + 1), L.node(i, j + 1)}) nodes.push_back(n);
+    }
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    for (const std::size_t n : nodes) {
+      if (halvings[n] > kHalvings) continue;
+      ++halvings[n];
+      const double s = halvings[n] > kHalvings ? 0.0 : std::ldexp(1.0, -int(halvings[n]));
+      nx_[n] = (L.kind[n] & kHoldX) ? L.x[n] : std::clamp(L.x[n] + s * dx[n], L.x0, L.x1);
+      ny_[n] = (L.kind[n] & kHoldY) ? L.y[n] : std::clamp(L.y[n] + s * dy[n], L.y0, L.y1);
+    }
+    std::vector<std::size_t> again;
+    for (const std::size_t n : nodes) {
+      const int i = int(n % std::size_t(W + 1)), j = int(n / std::size_t(W + 1));
+      for (int cj = std::max(j - 1, 0); cj <= std::min(j, H - 1); ++cj)
+        for (int ci = std::max(i - 1, 0); ci <= std::min(i, W - 1); ++ci) again.push_back(L.cell(ci, cj));
+    }
+    std::sort(again.begin(), again.end());
+    again.erase(std::unique(again.begin(), again.end()), again.end());
+    failing.clear();
+    for (const std::size_t c : again) {
+      const Shape sh = cell_shape(L, nx_, ny_, int(c % std::size_t(W)), int(c / std::size_t(W)));
+      na_[c] = sh.area;
+      ns_[c] = sh.safe;
+      if (!cell_passes(sh, c)) failing.push_back(c);
     }
   }
-  nx_ = L.x;
-  ny_ = L.y;
-  return 0.0;
+  mark_moved_tiles();
+  L.x = nx_;
+  L.y = ny_;
+  L.area = na_;
+  L.safe = ns_;
 }
 
 // Tiles that the nodes in the second buffer moved by more than a quarter of
@@ -342,6 +370,7 @@ void Automaton::cell_pass(StepStats& stats) {
   });
   std::vector<std::size_t> queue;
   for (const auto& f : failed) queue.insert(queue.end(), f.begin(), f.end());
+  reverted_nodes_.clear();
   while (!queue.empty()) {
     std::vector<std::size_t> reverted;
     for (std::size_t c : queue) {
@@ -354,6 +383,7 @@ void Automaton::cell_pass(StepStats& stats) {
     }
     stats.reverted += int(reverted.size());
     std::sort(reverted.begin(), reverted.end());
+    reverted_nodes_.insert(reverted_nodes_.end(), reverted.begin(), reverted.end());
     std::vector<std::size_t> again;
     for (std::size_t n : reverted) {
       const int i = int(n % std::size_t(W + 1)), j = int(n / std::size_t(W + 1));

@@ -44,11 +44,12 @@ class Automaton {
   /// One step. `full` processes every tile; otherwise only the tiles that
   /// were active in the last step and their neighbours.
   StepStats step(bool full);
-  /// Moves every node by s·(dx, dy) (held coordinates excepted, clamped to
-  /// the domain) for the largest s in 1, 1/2, 1/4, ... (down to 2^-12) that
-  /// leaves every cell passing its check; no energy moves. Returns s, or 0
-  /// when nothing was applied.
-  double displace(const std::vector<double>& dx, const std::vector<double>& dy);
+  /// Moves every node n by s_n·(dx, dy) (held coordinates excepted, clamped
+  /// to the domain), s_n the largest of 1, 1/2, 1/4, ... (down to 2^-12),
+  /// else 0, that leaves every cell passing its check; no energy moves.
+  void displace(const std::vector<double>& dx, const std::vector<double>& dy);
+  /// Nodes the last step put back because a cell of theirs failed its check.
+  const std::vector<std::size_t>& reverted_nodes() const { return reverted_nodes_; }
   /// Fraction of tiles the last step processed.
   double processed_fraction() const { return processed_fraction_; }
 
@@ -58,6 +59,8 @@ class Automaton {
   void cell_pass(StepStats& stats);
   bool node_processed(int i, int j) const;
   bool cell_passes(const Shape& s, std::size_t c) const;
+  void place_all(const std::vector<double>& dx, const std::vector<double>& dy, double s);
+  std::vector<std::size_t> failing_placed_cells();
   bool keeps_gutter_width(const Shape& s, std::size_t c) const;
   void mark_moved_tiles();
   /// `to` marks every tile of `from` and its 8 neighbours (every tile when `all`).
@@ -72,6 +75,7 @@ class Automaton {
   std::vector<double> nx_, ny_, ne_, q_, na_, ns_;
   std::vector<double> node_move_;
   std::vector<std::vector<std::size_t>> failed_;
+  std::vector<std::size_t> reverted_nodes_;
   double processed_fraction_ = 1.0;
   bool all_ = true;     // the current step processes every tile
   bool stale_ = false;  // the second buffers hold the previous state, not the current one

@@ -8,8 +8,23 @@ namespace lm::relax::detail {
 namespace {
 
 constexpr double kOmega = 0.8;
+// Lattices with fewer nodes than this are swept on one thread: a V-cycle
+// makes hundreds of sweeps of its coarsest lattices, too small to share.
+constexpr std::size_t kParallelNodes = 16384;
+
+// f(j) for every node row j; rows are independent, so the order is free.
+template <class F>
+void for_rows(const Lattice& L, F&& f) {
+  if (L.nodes() < kParallelNodes) {
+    for (int j = 0; j <= L.H; ++j) f(j);
+    return;
+  }
+  tbb::parallel_for(0, L.H + 1, f);
+}
 constexpr int kSmooth = 3;
 constexpr int kCoarsestSweeps = 200;
+// The held solve stops when its residual has fallen by this factor.
+constexpr double kHeldTolerance = 1e-3;
 
 // Σ w over the node's springs and Σ w·e_m over its neighbours.
 template <class F>
@@ -21,39 +36,36 @@ void node_sums(const Lattice& L, int i, int j, F&& add) {
   if (j > 0) add(L.ev_w[std::size_t(j - 1) * std::size_t(W + 1) + std::size_t(i)], L.node(i, j - 1));
 }
 
-// Damped Jacobi sweeps on A e = r, both coordinates.
-void smooth(const Lattice& L, const std::vector<double>& rx, const std::vector<double>& ry, std::vector<double>& ex,
-            std::vector<double>& ey, int sweeps) {
-  std::vector<double> nx(ex.size()), ny(ey.size());
+// Damped Jacobi sweeps on A e = r, both coordinates, with the coordinates
+// `hold` marks kept at 0; `t` is scratch of the same size.
+void smooth(const Lattice& L, const std::uint8_t* hold, const std::vector<double>& rx, const std::vector<double>& ry,
+            std::vector<double>& ex, std::vector<double>& ey, std::vector<double>& tx, std::vector<double>& ty,
+            int sweeps) {
   for (int s = 0; s < sweeps; ++s) {
-    tbb::parallel_for(0, L.H + 1, [&](int j) {
+    for_rows(L, [&](int j) {
       for (int i = 0; i <= L.W; ++i) {
         const std::size_t n = L.node(i, j);
         double sw = 0, sx = 0, sy = 0;
         node_sums(L, i, j, [&](double w, std::size_t m) { sw += w, sx += w * ex[m], sy += w * ey[m]; });
-        const std::uint8_t k = L.kind[n];
-        nx[n] = (k & kHoldX) ? 0.0 : ex[n] + kOmega * ((rx[n] + sx) / sw - ex[n]);
-        ny[n] = (k & kHoldY) ? 0.0 : ey[n] + kOmega * ((ry[n] + sy) / sw - ey[n]);
+        tx[n] = (hold[n] & kHoldX) ? 0.0 : ex[n] + kOmega * ((rx[n] + sx) / sw - ex[n]);
+        ty[n] = (hold[n] & kHoldY) ? 0.0 : ey[n] + kOmega * ((ry[n] + sy) / sw - ey[n]);
       }
     });
-    ex.swap(nx);
-    ey.swap(ny);
+    ex.swap(tx);
+    ey.swap(ty);
   }
 }
 
-void error_residual(const Lattice& L, const std::vector<double>& rx, const std::vector<double>& ry,
-                    const std::vector<double>& ex, const std::vector<double>& ey, std::vector<double>& ox,
-                    std::vector<double>& oy) {
-  ox.assign(L.nodes(), 0.0);
-  oy.assign(L.nodes(), 0.0);
-  tbb::parallel_for(0, L.H + 1, [&](int j) {
+// o = A e on the coordinates `hold` leaves free (0 on the others).
+void apply_springs(const Lattice& L, const std::uint8_t* hold, const std::vector<double>& ex,
+                   const std::vector<double>& ey, std::vector<double>& ox, std::vector<double>& oy) {
+  for_rows(L, [&](int j) {
     for (int i = 0; i <= L.W; ++i) {
       const std::size_t n = L.node(i, j);
       double sw = 0, sx = 0, sy = 0;
       node_sums(L, i, j, [&](double w, std::size_t m) { sw += w, sx += w * ex[m], sy += w * ey[m]; });
-      const std::uint8_t k = L.kind[n];
-      ox[n] = (k & kHoldX) ? 0.0 : rx[n] - (sw * ex[n] - sx);
-      oy[n] = (k & kHoldY) ? 0.0 : ry[n] - (sw * ey[n] - sy);
+      ox[n] = (hold[n] & kHoldX) ? 0.0 : sw * ex[n] - sx;
+      oy[n] = (hold[n] & kHoldY) ? 0.0 : sw * ey[n] - sy;
     }
   });
 }
@@ -81,8 +93,8 @@ void for_each_weight(const Lattice& f, const Lattice& c, int i, int j, F&& f_of)
 // prolongation's weights (its transpose), zero where a coarse node is held.
 void restrict_to_coarse(const Lattice& L, const Lattice& C, const std::vector<double>& x, const std::vector<double>& y,
                         std::vector<double>& cx, std::vector<double>& cy) {
-  cx.assign(C.nodes(), 0.0);
-  cy.assign(C.nodes(), 0.0);
+  std::fill(cx.begin(), cx.end(), 0.0);
+  std::fill(cy.begin(), cy.end(), 0.0);
   for (int j = 0; j <= L.H; ++j)
     for (int i = 0; i <= L.W; ++i) {
       const std::size_t n = L.node(i, j);
@@ -94,42 +106,13 @@ void restrict_to_coarse(const Lattice& L, const Lattice& C, const std::vector<do
   }
 }
 
-void vcycle(const std::vector<Lattice>& levels, std::size_t k, const std::vector<double>& rx,
-            const std::vector<double>& ry, std::vector<double>& ex, std::vector<double>& ey) {
-  const Lattice& L = levels[k];
-  ex.assign(L.nodes(), 0.0);
-  ey.assign(L.nodes(), 0.0);
-  if (k + 1 == levels.size()) {
-    smooth(L, rx, ry, ex, ey, kCoarsestSweeps);
-    return;
-  }
-  smooth(L, rx, ry, ex, ey, kSmooth);
-  std::vector<double> ox, oy;
-  error_residual(L, rx, ry, ex, ey, ox, oy);
-  const Lattice& C = levels[k + 1];
-  std::vector<double> cx, cy;
-  restrict_to_coarse(L, C, ox, oy, cx, cy);
-  std::vector<double> fx, fy;
-  vcycle(levels, k + 1, cx, cy, fx, fy);
-  tbb::parallel_for(0, L.H + 1, [&](int j) {
-    for (int i = 0; i <= L.W; ++i) {
-      const std::size_t n = L.node(i, j);
-      double px = 0, py = 0;
-      for_each_weight(L, C, i, j, [&](std::size_t m, double w) { px += w * fx[m], py += w * fy[m]; });
-      if (!(L.kind[n] & kHoldX)) ex[n] += px;
-      if (!(L.kind[n] & kHoldY)) ey[n] += py;
-    }
-  });
-  smooth(L, rx, ry, ex, ey, kSmooth);
-}
-
 }  // namespace
 
 void spring_residual(const Lattice& L, std::vector<double>& rx, std::vector<double>& ry) {
   rx.assign(L.nodes(), 0.0);
   ry.assign(L.nodes(), 0.0);
   const int W = L.W, H = L.H;
-  tbb::parallel_for(0, H + 1, [&](int j) {
+  for_rows(L, [&](int j) {
     for (int i = 0; i <= W; ++i) {
       const std::size_t n = L.node(i, j);
       double fx = 0, fy = 0;
@@ -161,46 +144,115 @@ void spring_residual(const Lattice& L, std::vector<double>& rx, std::vector<doub
   });
 }
 
-double optimal_step(const Lattice& L, const std::vector<double>& rx, const std::vector<double>& ry,
-                    const std::vector<double>& dx, const std::vector<double>& dy) {
-  // The spring energy is quadratic: along d it is least at α = (r·d) / (d·A d).
-  std::vector<double> row_num(std::size_t(L.H + 1)), row_den(std::size_t(L.H + 1));
-  tbb::parallel_for(0, L.H + 1, [&](int j) {
-    double num = 0, den = 0;
-    for (int i = 0; i <= L.W; ++i) {
-      const std::size_t n = L.node(i, j);
-      double sw = 0, sx = 0, sy = 0;
-      node_sums(L, i, j, [&](double w, std::size_t m) { sw += w, sx += w * dx[m], sy += w * dy[m]; });
-      num += rx[n] * dx[n] + ry[n] * dy[n];
-      den += dx[n] * (sw * dx[n] - sx) + dy[n] * (sw * dy[n] - sy);
-    }
-    row_num[std::size_t(j)] = num;
-    row_den[std::size_t(j)] = den;
-  });
-  double num = 0, den = 0;
-  for (std::size_t j = 0; j < row_num.size(); ++j) num += row_num[j], den += row_den[j];
-  return den > 0 ? num / den : 0.0;
+HeldSolver::HeldSolver(const std::vector<Lattice>& levels, std::size_t level)
+    : levels_(levels), level_(level), hold_(levels[level].nodes()) {
+  for (std::size_t k = level; k < levels.size(); ++k) {
+    Buffers b;
+    for (std::vector<double>* v : {&b.rx, &b.ry, &b.ex, &b.ey, &b.tx, &b.ty, &b.ox, &b.oy}) v->assign(levels[k].nodes(), 0.0);
+    buffers_.push_back(std::move(b));
+  }
+  for (std::vector<double>* v : {&px_, &py_, &qx_, &qy_}) v->assign(levels[level].nodes(), 0.0);
+  rows_.resize(std::size_t(levels[level].H + 1));
 }
 
-void coarse_correction(const std::vector<Lattice>& levels, std::size_t level, const std::vector<double>& rx,
-                       const std::vector<double>& ry, std::vector<double>& dx, std::vector<double>& dy) {
-  const Lattice& L = levels[level];
-  const Lattice& C = levels[level + 1];
-  std::vector<double> cx, cy;
-  restrict_to_coarse(L, C, rx, ry, cx, cy);
-  std::vector<double> fx, fy;
-  vcycle(levels, level + 1, cx, cy, fx, fy);
-  dx.assign(L.nodes(), 0.0);
-  dy.assign(L.nodes(), 0.0);
-  tbb::parallel_for(0, L.H + 1, [&](int j) {
+// buffers_[k].e = M buffers_[k].r: a V-cycle from levels_[k] down, whose
+// sweeps keep the held coordinates at 0 (symmetric: as many sweeps after
+// the coarser levels as before, so that M can precondition conjugate gradients).
+void HeldSolver::vcycle(std::size_t k) {
+  const Lattice& L = levels_[k];
+  Buffers& b = buffers_[k - level_];
+  const std::uint8_t* hold = k == level_ ? hold_.data() : L.kind.data();
+  std::fill(b.ex.begin(), b.ex.end(), 0.0);
+  std::fill(b.ey.begin(), b.ey.end(), 0.0);
+  if (k + 1 == levels_.size()) {
+    smooth(L, hold, b.rx, b.ry, b.ex, b.ey, b.tx, b.ty, kCoarsestSweeps);
+    return;
+  }
+  smooth(L, hold, b.rx, b.ry, b.ex, b.ey, b.tx, b.ty, kSmooth);
+  apply_springs(L, hold, b.ex, b.ey, b.ox, b.oy);
+  for_rows(L, [&](int j) {
+    for (int i = 0; i <= L.W; ++i) {
+      const std::size_t n = L.node(i, j);
+      b.ox[n] = b.rx[n] - b.ox[n], b.oy[n] = b.ry[n] - b.oy[n];
+    }
+  });
+  const Lattice& C = levels_[k + 1];
+  Buffers& cb = buffers_[k + 1 - level_];
+  restrict_to_coarse(L, C, b.ox, b.oy, cb.rx, cb.ry);
+  vcycle(k + 1);
+  for_rows(L, [&](int j) {
     for (int i = 0; i <= L.W; ++i) {
       const std::size_t n = L.node(i, j);
       double px = 0, py = 0;
-      for_each_weight(L, C, i, j, [&](std::size_t m, double w) { px += w * fx[m], py += w * fy[m]; });
-      if (!(L.kind[n] & kHoldX)) dx[n] = px;
-      if (!(L.kind[n] & kHoldY)) dy[n] = py;
+      for_each_weight(L, C, i, j, [&](std::size_t m, double w) { px += w * cb.ex[m], py += w * cb.ey[m]; });
+      if (!(hold[n] & kHoldX)) b.ex[n] += px;
+      if (!(hold[n] & kHoldY)) b.ey[n] += py;
     }
   });
+  smooth(L, hold, b.rx, b.ry, b.ex, b.ey, b.tx, b.ty, kSmooth);
+}
+
+// Σ a·b over both coordinates, summed per row and then in row order, so
+// that the result does not depend on the thread count.
+double HeldSolver::dot(const std::vector<double>& ax, const std::vector<double>& ay, const std::vector<double>& bx,
+                       const std::vector<double>& by) {
+  const Lattice& L = levels_[level_];
+  for_rows(L, [&](int j) {
+    double sum = 0;
+    for (int i = 0; i <= L.W; ++i) {
+      const std::size_t n = L.node(i, j);
+      sum += ax[n] * bx[n] + ay[n] * by[n];
+    }
+    rows_[std::size_t(j)] = sum;
+  });
+  double sum = 0;
+  for (const double r : rows_) sum += r;
+  return sum;
+}
+
+void HeldSolver::solve(const std::vector<std::uint8_t>& held, int iterations, std::vector<double>& dx,
+                       std::vector<double>& dy) {
+  const Lattice& L = levels_[level_];
+  for (std::size_t n = 0; n < hold_.size(); ++n) hold_[n] = std::uint8_t(L.kind[n] | (held[n] ? kHeld : 0));
+  // Conjugate gradients on A d = r over the free coordinates, from d = 0;
+  // the residual lives in the top level's r buffer, the V-cycle's input.
+  Buffers& top = buffers_.front();
+  std::vector<double>&rx = top.rx, &ry = top.ry;
+  spring_residual(L, rx, ry);
+  for (std::size_t n = 0; n < hold_.size(); ++n) {
+    if (hold_[n] & kHoldX) rx[n] = 0.0;
+    if (hold_[n] & kHoldY) ry[n] = 0.0;
+  }
+  dx.assign(L.nodes(), 0.0);
+  dy.assign(L.nodes(), 0.0);
+  const double r0 = dot(rx, ry, rx, ry);
+  vcycle(level_);
+  px_ = top.ex, py_ = top.ey;
+  double rz = dot(rx, ry, top.ex, top.ey);
+  for (int it = 0; it < iterations && rz > 0; ++it) {
+    apply_springs(L, hold_.data(), px_, py_, qx_, qy_);
+    const double pq = dot(px_, py_, qx_, qy_);
+    if (!(pq > 0)) break;
+    const double alpha = rz / pq;
+    for_rows(L, [&](int j) {
+      for (int i = 0; i <= L.W; ++i) {
+        const std::size_t n = L.node(i, j);
+        dx[n] += alpha * px_[n], dy[n] += alpha * py_[n];
+        rx[n] -= alpha * qx_[n], ry[n] -= alpha * qy_[n];
+      }
+    });
+    if (it + 1 == iterations || dot(rx, ry, rx, ry) < kHeldTolerance * kHeldTolerance * r0) break;
+    vcycle(level_);
+    const double rz_next = dot(rx, ry, top.ex, top.ey);
+    const double beta = rz_next / rz;
+    rz = rz_next;
+    for_rows(L, [&](int j) {
+      for (int i = 0; i <= L.W; ++i) {
+        const std::size_t n = L.node(i, j);
+        px_[n] = top.ex[n] + beta * px_[n], py_[n] = top.ey[n] + beta * py_[n];
+      }
+    });
+  }
 }
 
 }  // namespace lm::relax::detail

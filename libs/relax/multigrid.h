@@ -1,12 +1,17 @@
 // Coarse-grid correction of the spring layer (docs/relax.md §6). The node
 // rule of the automaton is a damped Jacobi sweep of a linear system
 // A x = b (one per coordinate, the same A), whose smooth errors die out in
-// O(N²) steps. A V-cycle restricts the residual to the coarser lattices,
-// solves for the error there, and prolongs it back; the correction is then
-// applied as a displacement that keeps every cell valid. It changes how
+// O(N²) steps. On real gradients the settled lattice is a constrained
+// equilibrium: some nodes are held by the cell check (gutters at their least
+// width, cells at their corner margin), and the springs' own equilibrium
+// lies many texels away, through invalid cells. The held correction solves
+// for the equilibrium with those nodes held, by conjugate gradients
+// preconditioned with a V-cycle over the coarser lattices; the correction is
+// then applied as a displacement that keeps every cell valid. It changes how
 // fast the equilibrium is reached, not which equilibrium.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "relax/lattice.h"
@@ -17,15 +22,30 @@ namespace lm::relax::detail {
 /// sum of the spring forces on the node.
 void spring_residual(const Lattice& L, std::vector<double>& rx, std::vector<double>& ry);
 
-/// The error correction of `levels[level]` for residuals (rx, ry) by one
-/// V-cycle over levels[level+1 ...]: returns displacements (dx, dy) per
-/// node of levels[level]. levels[level+1] must exist.
-void coarse_correction(const std::vector<Lattice>& levels, std::size_t level, const std::vector<double>& rx,
-                       const std::vector<double>& ry, std::vector<double>& dx, std::vector<double>& dy);
+/// The held correction of `levels[level]` (levels[level+1] must exist); it
+/// keeps its buffers from call to call. The lattices must outlive it.
+class HeldSolver {
+ public:
+  HeldSolver(const std::vector<Lattice>& levels, std::size_t level);
+  /// The displacement (dx, dy) of the nodes toward the spring equilibrium
+  /// with the nodes marked in `held` (1 = both coordinates) and the held
+  /// coordinates of every node kept where they are: at most `iterations`
+  /// conjugate-gradient iterations from d = 0.
+  void solve(const std::vector<std::uint8_t>& held, int iterations, std::vector<double>& dx, std::vector<double>& dy);
 
-/// The step α along (dx, dy) that minimises the spring energy from the
-/// current nodes, given the residual (rx, ry) there.
-double optimal_step(const Lattice& L, const std::vector<double>& rx, const std::vector<double>& ry,
-                    const std::vector<double>& dx, const std::vector<double>& dy);
+ private:
+  struct Buffers {
+    std::vector<double> rx, ry, ex, ey, tx, ty, ox, oy;
+  };
+  void vcycle(std::size_t k);
+  double dot(const std::vector<double>& ax, const std::vector<double>& ay, const std::vector<double>& bx,
+             const std::vector<double>& by);
+
+  const std::vector<Lattice>& levels_;
+  std::size_t level_;
+  std::vector<std::uint8_t> hold_;  ///< per node of levels_[level_]: kHoldX / kHoldY bits
+  std::vector<Buffers> buffers_;    ///< per level from level_ down
+  std::vector<double> px_, py_, qx_, qy_, rows_;
+};
 
 }  // namespace lm::relax::detail

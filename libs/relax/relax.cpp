@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "core/error.h"
@@ -24,6 +25,8 @@ constexpr int kFullEvery = 16;
 constexpr int kCoarsest = 8;
 // Automaton steps after each coarse-grid correction.
 constexpr int kCycleSteps = 2;
+// Conjugate-gradient iterations of one held correction.
+constexpr int kHeldIterations = 6;
 
 void check_options(const RelaxOptions& o) {
   auto fail = [](const std::string& what) { throw Error("relax: " + what); };
@@ -69,23 +72,29 @@ struct Runner {
       o.on_frame(steps, detail::render_lattice(L, reference));
   }
 
+  // The held correction: the spring equilibrium with the nodes the last
+  // step put back held where they are, applied node by node as far as the
+  // cells allow (Automaton::displace).
+  void correct(const std::vector<Lattice>& levels, std::size_t l, Automaton& automaton, detail::HeldSolver& solver) {
+    std::vector<std::uint8_t> held(levels[l].nodes(), 0);
+    for (const std::size_t n : automaton.reverted_nodes()) held[n] = 1;
+    std::vector<double> dx, dy;
+    solver.solve(held, kHeldIterations, dx, dy);
+    automaton.displace(dx, dy);
+  }
+
   // Multi-resolution: cycles of a coarse-grid correction of the springs
   // (levels[l+1 ...]) followed by automaton steps, the first partial (only
   // active tiles), the last full, until a full step finds the lattice settled.
   detail::StepStats settle_cycles(std::vector<Lattice>& levels, std::size_t l, int budget, bool& converged) {
     Lattice& L = levels[l];
     Automaton automaton(L, params(L));
+    std::unique_ptr<detail::HeldSolver> solver;
+    if (l + 1 < levels.size()) solver = std::make_unique<detail::HeldSolver>(levels, l);
     detail::StepStats last;
     converged = false;
-    std::vector<double> rx, ry, dx, dy;
     while (steps < budget) {
-      if (l + 1 < levels.size()) {
-        detail::spring_residual(L, rx, ry);
-        detail::coarse_correction(levels, l, rx, ry, dx, dy);
-        const double alpha = detail::optimal_step(L, rx, ry, dx, dy);
-        for (std::size_t n = 0; n < dx.size(); ++n) dx[n] *= alpha, dy[n] *= alpha;
-        automaton.displace(dx, dy);
-      }
+      if (l + 1 < levels.size()) correct(levels, l, automaton, *solver);
       for (int k = 0; k < kCycleSteps && steps < budget; ++k) {
         const bool full = k == kCycleSteps - 1;
         const detail::StepStats s = automaton.step(full);
