@@ -2,4 +2,4 @@ add_library(lm_relax relax.cpp lattice.cpp automaton.cpp multigrid.cpp frames.cp
 add_library(lm::relax ALIAS lm_relax)
 target_link_libraries(lm_relax PUBLIC lm::core PRIVATE TBB::tbb CGAL::CGAL lm_warnings)
 
-lm_add_test(test_relax SOURCES automaton_test.cpp relax_test.cpp LIBS lm::relax TBB::tbb CGAL::CGAL)
+lm_add_test(test_relax SOURCES automaton_test.cpp multigrid_test.cpp relax_test.cpp LIBS lm::relax TBB::tbb CGAL::CGAL)

@@ -3,20 +3,34 @@
 // the plain and the multi-resolution schedule. Plain runs are capped at a
 // step budget (they need O(N²) steps: hours at 2048²); their counters say
 // whether they converged, and time / steps gives their cost per step.
+//
+//   bench_relax [benchmark flags] [GRADIENT.exr ...]
+//
+// Each gradient EXR given (real bakes, `wavelet` output) adds two runs as the
+// pipeline calls relax (--dynamic): the default schedule, with the top-5 %
+// gain of docs/relax.md §5, and 20 plain steps for the cost of one step.
+// Time is wall time; CPU is that of the whole process (both threads).
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <string>
+
+#include "core/error.h"
+#include "exr/exr_io.h"
+#include "gain.h"
 #include "relax/relax.h"
 #include "relax/synthetic.h"
 
 namespace {
 
-void run(benchmark::State& state, lm::relax::Schedule schedule) {
-  const int size = int(state.range(0));
-  const lm::relax::Gradient g = lm::relax::synthetic::shadow_edges(size, size, /*charts=*/true);
+constexpr int kPlainSteps = 20;
+
+lm::relax::RelaxResult run(benchmark::State& state, const lm::relax::Gradient& g, lm::relax::Schedule schedule,
+                           int plain_steps) {
   lm::relax::RelaxOptions o;
   o.schedule = schedule;
   o.dynamic = true;
-  if (schedule == lm::relax::Schedule::Plain) o.max_steps = int(state.range(1));
+  if (schedule == lm::relax::Schedule::Plain) o.max_steps = plain_steps;
   lm::relax::RelaxResult r;
   for (auto _ : state) {
     r = lm::relax::relax(g, o);
@@ -28,10 +42,29 @@ void run(benchmark::State& state, lm::relax::Schedule schedule) {
   state.counters["residual"] = r.residual;
   state.counters["move"] = r.move;
   state.counters["max_scale"] = r.max_scale;
+  return r;
 }
 
-void BM_RelaxMultires(benchmark::State& state) { run(state, lm::relax::Schedule::Multires); }
-void BM_RelaxPlain(benchmark::State& state) { run(state, lm::relax::Schedule::Plain); }
+void run_synthetic(benchmark::State& state, lm::relax::Schedule schedule) {
+  const int size = int(state.range(0));
+  const lm::relax::Gradient g = lm::relax::synthetic::shadow_edges(size, size, /*charts=*/true);
+  run(state, g, schedule, schedule == lm::relax::Schedule::Plain ? int(state.range(1)) : 0);
+}
+
+void BM_RelaxMultires(benchmark::State& state) { run_synthetic(state, lm::relax::Schedule::Multires); }
+void BM_RelaxPlain(benchmark::State& state) { run_synthetic(state, lm::relax::Schedule::Plain); }
+
+void register_gradient(const std::string& path) {
+  const lm::relax::Gradient g = lm::relax::gradient_from_image(lm::exr::read_exr(path).image, path);
+  const std::string name = path + "/" + std::to_string(g.width) + "x" + std::to_string(g.height);
+  benchmark::RegisterBenchmark(("BM_RelaxGradient/" + name).c_str(), [g](benchmark::State& state) {
+    const lm::relax::RelaxResult r = run(state, g, lm::relax::Schedule::Multires, 0);
+    state.counters["top5_gain"] = lm::relax::bench::top_gain(g, r);
+  })->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
+  benchmark::RegisterBenchmark(("BM_RelaxGradientPlain/" + name).c_str(), [g](benchmark::State& state) {
+    run(state, g, lm::relax::Schedule::Plain, kPlainSteps);
+  })->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
+}
 
 }  // namespace
 
@@ -43,4 +76,15 @@ BENCHMARK(BM_RelaxPlain)
     ->Args({2048, 20})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  try {
+    for (int k = 1; k < argc; ++k) register_gradient(argv[k]);
+  } catch (const lm::Error& e) {
+    std::fprintf(stderr, "bench_relax: %s\n", e.what());
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
