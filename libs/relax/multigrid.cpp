@@ -21,7 +21,7 @@ void for_rows(const Lattice& L, F&& f) {
   }
   tbb::parallel_for(0, L.H + 1, f);
 }
-constexpr int kSmooth = 3;
+constexpr int kSmooth = 2;
 constexpr int kCoarsestSweeps = 200;
 // The held solve stops when its residual has fallen by this factor.
 constexpr double kHeldTolerance = 1e-3;
