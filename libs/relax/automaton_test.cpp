@@ -192,19 +192,23 @@ TEST(Automaton, DirectionalEnergyMovesOnlyAlongItsOwnAxis) {
 }
 
 TEST(Automaton, DisplaceHalvesOnlyTheNodesOfCellsThatWouldFail) {
-  // On a lattice at rest, node (3, 3) asked to move 1.5 texels toward x
-  // would cross its neighbour (4, 3); node (1, 1) asked to move 0.2 breaks
-  // nothing. The first moves half way (3.75: its cells stay convex), the
-  // second the whole way.
+  // Two nodes pulled off rest: (3, 3) to x = 2.5, (1, 1) to x = 0.8. Asked
+  // to move +1.8, node (3, 3) would cross its neighbour (4, 3); asked to move
+  // +0.2, node (1, 1) breaks nothing. The first moves half way (3.4: its
+  // cells stay convex), the second the whole way (back to rest), and no
+  // other node moves.
   const Gradient g = synthetic::uniform_channels(6, 6, [](int, int) { return 0.0; });
   Lattice L = fine_lattice(g, RelaxOptions{});
+  L.x[L.node(3, 3)] = 2.5;
+  L.x[L.node(1, 1)] = 0.8;
+  update_geometry(L);
   Automaton a(L, params());
   std::vector<double> dx(L.nodes(), 0.0), dy(L.nodes(), 0.0);
-  dx[L.node(3, 3)] = 1.5;
+  dx[L.node(3, 3)] = 1.8;
   dx[L.node(1, 1)] = 0.2;
   a.displace(dx, dy);
-  EXPECT_DOUBLE_EQ(L.x[L.node(3, 3)], 3.75);
-  EXPECT_DOUBLE_EQ(L.x[L.node(1, 1)], 1.2);
+  EXPECT_DOUBLE_EQ(L.x[L.node(3, 3)], 2.5 + 0.9);
+  EXPECT_DOUBLE_EQ(L.x[L.node(1, 1)], 1.0);
   for (std::size_t n = 0; n < L.nodes(); ++n) {
     if (n == L.node(3, 3) || n == L.node(1, 1)) continue;
     EXPECT_EQ(L.x[n], double(n % std::size_t(L.W + 1))) << n;

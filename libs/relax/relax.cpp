@@ -26,7 +26,7 @@ constexpr int kCoarsest = 8;
 // Automaton steps after each coarse-grid correction.
 constexpr int kCycleSteps = 2;
 // Conjugate-gradient iterations of one held correction.
-constexpr int kHeldIterations = 10;
+constexpr int kHeldIterations = 6;
 
 void check_options(const RelaxOptions& o) {
   auto fail = [](const std::string& what) { throw Error("relax: " + what); };
