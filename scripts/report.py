@@ -33,12 +33,19 @@ def tool_reports(out):
     return reports
 
 
+def gutter_fill_command(bin_dir, lightmap, result):
+    """compose writing the direct bake `lightmap` after its gutter fill, in float, to `result`: how a
+    bake is scored (here and in scripts/bench/evaluate/pipeline_bench.py). A raw bake holds 0 in its
+    gutter, and the bilinear lookup of a point within half a texel of a chart border would blend it in.
+    compose's seam blend is left out: the error it could add or remove is not the layout's."""
+    return [str(bin_dir / "compose"), "--direct", str(lightmap), "--pixel-type", "float",
+            "-o", str(result), "--quiet"]
+
+
 def gutter_filled(out, bin_dir, lightmap):
-    """The direct bake after compose's gutter fill, in float. A raw bake holds 0 in its gutter, and the
-    bilinear lookup of a point within half a texel of a chart border would blend it in."""
+    """The direct bake `lightmap` after compose's gutter fill, as OUT/filled-NAME."""
     result = out / f"filled-{pathlib.Path(lightmap).name}"
-    subprocess.run([str(bin_dir / "compose"), "--direct", str(lightmap), "--pixel-type", "float",
-                    "-o", str(result), "--quiet"], check=True)
+    subprocess.run(gutter_fill_command(bin_dir, lightmap, result), check=True)
     return result
 
 

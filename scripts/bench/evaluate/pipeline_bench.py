@@ -74,6 +74,8 @@ DEFAULT_RUNS = "256:3,512:2,hard_shadow@1024:1"
 # Beyond 1024² so that the adaptive errors are bracketed; K >= 2 on hard_shadow and the demo needs 4096².
 DEFAULT_SWEEP = "128,192,256,384,512,768,1024,1536,2048,hard_shadow@3072,hard_shadow@4096,demo@3072,demo@4096"
 ROOT = pathlib.Path(__file__).resolve().parents[3]
+sys.path.insert(0, str(ROOT / "scripts"))
+import report  # noqa: E402  (scripts/report.py: how the pipeline scores a bake)
 MAKEFILE = ROOT / "scripts" / "lightmap.mk"
 METRICS = ["rmse", "relative_rmse", "mean_abs", "p99", "rmse_transition", "mean_abs_transition", "p99_transition",
            "rmse_elsewhere",
@@ -133,15 +135,10 @@ class Pipeline:
         return round(sum(stages[n][clock] for n in names), 3)
 
     def filled(self, k):
-        """Pass k's lightmap after compose's gutter fill, in float.
-
-        A raw bake holds 0 in its gutter, and the bilinear lookup of a point within half a texel of a chart
-        border blends it in. compose's seam blend is left out: by default it also blends across creases,
-        where the light really changes, and that error is not the layout's."""
+        """Pass k's lightmap after compose's gutter fill, in float, scored as the pipeline's report does."""
         result = self.out / f"filled{k}.exr"
         if not is_fresh(result, [self.args.bin / "compose", self.lightmap(k)]):
-            run_tool([str(self.args.bin / "compose"), "--direct", str(self.lightmap(k)), "--pixel-type", "float",
-                      "-o", str(result), "--quiet"])
+            run_tool(report.gutter_fill_command(self.args.bin, self.lightmap(k), result))
         return result
 
     def evaluate(self, k):
