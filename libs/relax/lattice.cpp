@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -11,25 +12,6 @@
 namespace lm::relax::detail {
 namespace {
 
-// Gutter cells keep their extent across the gutter: across (h) when a chart
-// texel lies within the padding more sideways than up or down, down (v) in
-// the other case; a cell near a chart corner keeps both. Along the gutter
-// they are as compliant as a flat chart cell, which is what keeps a
-// connected gutter network from freezing the layout.
-void classify_gutter(const Gradient& g, int padding, int x, int y, bool& rigid_h, bool& rigid_v) {
-  rigid_h = rigid_v = false;
-  for (int dy = -padding; dy <= padding; ++dy) {
-    const int yy = y + dy;
-    if (yy < 0 || yy >= g.height) continue;
-    for (int dx = -padding; dx <= padding; ++dx) {
-      const int xx = x + dx;
-      if (xx < 0 || xx >= g.width || !g.chart[std::size_t(yy) * std::size_t(g.width) + std::size_t(xx)]) continue;
-      if (std::abs(dx) >= std::abs(dy) && dx != 0) rigid_h = true;
-      if (std::abs(dy) >= std::abs(dx) && dy != 0) rigid_v = true;
-    }
-  }
-}
-
 struct CellSprings {
   double mass_h = 1, mass_v = 1;
   bool rigid_h = false, rigid_v = false;
@@ -37,25 +19,62 @@ struct CellSprings {
   double energy[4] = {0, 0, 0, 0};  // N, E, S, W
 };
 
-CellSprings cell_springs(const Gradient& g, const RelaxOptions& o, int x, int y) {
-  const std::size_t c = std::size_t(y) * std::size_t(g.width) + std::size_t(x);
+// The springs of a chart texel: masses 1 + G·ε across and down.
+CellSprings chart_springs(const Gradient& g, const RelaxOptions& o, std::size_t c) {
   CellSprings s;
-  if (g.chart[c]) {
-    s.chart = true;
-    s.energy[0] = g.north[c];
-    s.energy[1] = g.east[c];
-    s.energy[2] = g.south[c];
-    s.energy[3] = g.west[c];
-    const double total = (s.energy[0] + s.energy[1] + s.energy[2] + s.energy[3]) / 4.0;
-    const double across = o.directional ? (s.energy[1] + s.energy[3]) / 2.0 : total;
-    const double down = o.directional ? (s.energy[0] + s.energy[2]) / 2.0 : total;
-    s.mass_h = 1.0 + o.gain * across;
-    s.mass_v = 1.0 + o.gain * down;
+  s.chart = true;
+  s.energy[0] = g.north[c];
+  s.energy[1] = g.east[c];
+  s.energy[2] = g.south[c];
+  s.energy[3] = g.west[c];
+  const double total = (s.energy[0] + s.energy[1] + s.energy[2] + s.energy[3]) / 4.0;
+  const double across = o.directional ? (s.energy[1] + s.energy[3]) / 2.0 : total;
+  const double down = o.directional ? (s.energy[0] + s.energy[2]) / 2.0 : total;
+  s.mass_h = 1.0 + o.gain * across;
+  s.mass_v = 1.0 + o.gain * down;
+  return s;
+}
+
+// Gutter cells keep their extent across the gutter: across (h) when the
+// nearest chart texel within the padding lies more sideways than up or
+// down, down (v) in the other case, both when it lies diagonally (a chart
+// corner) or nearest texels disagree. Along the gutter a cell takes the
+// springs of its nearest chart texels (their mean, when several are as
+// near), so it stretches and shrinks with the chart border beside it: a
+// connected gutter network neither freezes the layout nor holds a chart back.
+// No chart texel within the padding: empty space.
+CellSprings gutter_springs(const Gradient& g, const RelaxOptions& o, int x, int y) {
+  CellSprings s;
+  int nearest = std::numeric_limits<int>::max(), count = 0;
+  double along_h = 0.0, along_v = 0.0;
+  for (int dy = -o.padding; dy <= o.padding; ++dy) {
+    const int yy = y + dy;
+    if (yy < 0 || yy >= g.height) continue;
+    for (int dx = -o.padding; dx <= o.padding; ++dx) {
+      const int xx = x + dx;
+      const std::size_t c = std::size_t(yy) * std::size_t(g.width) + std::size_t(xx);
+      if (xx < 0 || xx >= g.width || !g.chart[c]) continue;
+      const int distance = dx * dx + dy * dy;
+      if (distance > nearest) continue;
+      if (distance < nearest) s.rigid_h = s.rigid_v = false, nearest = distance, count = 0, along_h = along_v = 0.0;
+      if (std::abs(dx) >= std::abs(dy)) s.rigid_h = true;
+      if (std::abs(dy) >= std::abs(dx)) s.rigid_v = true;
+      const CellSprings chart = chart_springs(g, o, c);
+      along_h += chart.mass_h, along_v += chart.mass_v, ++count;
+    }
+  }
+  if (count == 0) {
+    s.mass_h = s.mass_v = o.empty_mass;
     return s;
   }
-  classify_gutter(g, o.padding, x, y, s.rigid_h, s.rigid_v);
-  if (!s.rigid_h && !s.rigid_v) s.mass_h = s.mass_v = o.empty_mass;
+  s.mass_h = along_h / count;
+  s.mass_v = along_v / count;
   return s;
+}
+
+CellSprings cell_springs(const Gradient& g, const RelaxOptions& o, int x, int y) {
+  const std::size_t c = std::size_t(y) * std::size_t(g.width) + std::size_t(x);
+  return g.chart[c] ? chart_springs(g, o, c) : gutter_springs(g, o, x, y);
 }
 
 // The per-cell fields of L's W × H cells: no energy, no chart, springs of

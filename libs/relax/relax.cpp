@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "relax/automaton.h"
+#include "relax/energy.h"
 #include "relax/frames.h"
 #include "relax/lattice.h"
 #include "relax/multigrid.h"
@@ -27,6 +28,8 @@ constexpr int kCoarsest = 8;
 constexpr int kCycleSteps = 2;
 // Conjugate-gradient iterations of one held correction.
 constexpr int kHeldIterations = 6;
+// Sweeps of the energy correction (each rows and columns both ways).
+constexpr int kEnergySweeps = 2;
 
 void check_options(const RelaxOptions& o) {
   auto fail = [](const std::string& what) { throw Error("relax: " + what); };
@@ -72,32 +75,38 @@ struct Runner {
       o.on_frame(steps, detail::render_lattice(L, reference));
   }
 
-  // The held correction: the spring equilibrium with the nodes the last
-  // step put back held where they are, applied node by node as far as the
-  // cells allow (Automaton::displace).
-  void correct(const std::vector<Lattice>& levels, std::size_t l, Automaton& automaton, detail::HeldSolver& solver) {
-    std::vector<std::uint8_t> held(levels[l].nodes(), 0);
-    for (const std::size_t n : automaton.reverted_nodes()) held[n] = 1;
+  // The coarse-grid corrections of a cycle: the spring equilibrium with
+  // `held` held where they are, applied node by node as far as the cells
+  // allow (Automaton::displace); then the energy evened out on the moved
+  // cells (even_out_energy).
+  void correct(Lattice& L, Automaton& automaton, detail::HeldSolver& solver, const std::vector<std::uint8_t>& held) {
     std::vector<double> dx, dy;
     solver.solve(held, kHeldIterations, dx, dy);
     automaton.displace(dx, dy);
+    detail::even_out_energy(L, kEnergySweeps);
   }
 
-  // Multi-resolution: cycles of a coarse-grid correction of the springs
-  // (levels[l+1 ...]) followed by automaton steps, the first partial (only
-  // active tiles), the last full, until a full step finds the lattice settled.
+  // Multi-resolution: cycles of coarse-grid corrections (levels[l+1 ...])
+  // followed by automaton steps, the first partial (only active tiles), the
+  // last full, until a full step finds the lattice settled. A correction
+  // holds every node that a step of the cycle before put back.
   detail::StepStats settle_cycles(std::vector<Lattice>& levels, std::size_t l, int budget, bool& converged) {
     Lattice& L = levels[l];
     Automaton automaton(L, params(L));
     std::unique_ptr<detail::HeldSolver> solver;
     if (l + 1 < levels.size()) solver = std::make_unique<detail::HeldSolver>(levels, l);
+    std::vector<std::uint8_t> held(L.nodes(), 0);
     detail::StepStats last;
     converged = false;
     while (steps < budget) {
-      if (l + 1 < levels.size()) correct(levels, l, automaton, *solver);
+      if (solver) {
+        correct(L, automaton, *solver, held);
+        std::fill(held.begin(), held.end(), 0);
+      }
       for (int k = 0; k < kCycleSteps && steps < budget; ++k) {
         const bool full = k == kCycleSteps - 1;
         const detail::StepStats s = automaton.step(full);
+        for (const std::size_t n : automaton.reverted_nodes()) held[n] = 1;
         after_step(L);
         if (full) last = s;
       }

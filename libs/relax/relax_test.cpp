@@ -127,9 +127,12 @@ TEST(Relax, ThreeByThreeExampleCompressesTheCentreSymmetrically) {
 }
 
 TEST(Relax, ResultCommutesWithTheEightSymmetriesOfTheSquare) {
+  // 9 is odd, so the coarse lattices of the multi-resolution schedule are not
+  // symmetric; only its settled equilibrium is: settle it to rounding.
   const Gradient g = synthetic::white_noise(9, 9, 42);
   RelaxOptions o;
   o.epsilon = 1e-4;
+  o.tolerance = 1e-14;
   for (Schedule schedule : {Schedule::Plain, Schedule::Multires}) {
     o.schedule = schedule;
     EXPECT_LT(equivariance_error(g, o), 1e-12);
