@@ -1,6 +1,8 @@
 // bake: lightmap irradiance (lux) of a glTF scene with lightmap UVs —
 // direct light with hard and soft shadows, ambient occlusion or indirect
-// bounces — as an EXR with R, G, B and the coverage in A (CONVENTIONS.md).
+// bounces — as an EXR with R, G, B and the coverage in A (CONVENTIONS.md),
+// optionally with its gutter filled (`--margin`, compose's fill, so that one
+// process does what Blender's bake call with a margin does).
 #include <unistd.h>
 
 #include <cstdio>
@@ -10,6 +12,7 @@
 
 #include "bake/bake.h"
 #include "cli/run_tool.h"
+#include "compose/dilate.h"
 #include "core/error.h"
 #include "exr/exr_io.h"
 #include "scene/scene_io.h"
@@ -19,6 +22,7 @@ namespace {
 struct Args {
   std::string input, output, effect = "direct";
   lm::bake::BakeOptions bake;
+  int margin = 0;  ///< gutter texels to fill after the bake (0: the gutter stays 0, compose fills it)
   bool no_early_exit = false;
 };
 
@@ -44,6 +48,7 @@ lm::exr::Attributes attributes(const Args& args, const lm::bake::BakeOptions& o,
   put("seed", o.seed);
   put("early_exit_samples", o.early_exit_samples);
   put("validity_rays", o.validity_rays);
+  put("margin", args.margin);
   put("texels_covered", s.texels_covered);
   put("texels_invalid", s.texels_invalid);
   put("sample_points", s.sample_points);
@@ -79,6 +84,7 @@ void run_bake(Args& args) {
     lm::cli::Progress progress("bake");
     result = lm::bake::bake(prepared, options, args.input, [&progress](double f) { progress.update(f); });
   }
+  if (args.margin > 0) result.lightmap = lm::compose::dilate(result.lightmap, args.margin);
   lm::exr::write_exr(args.output, result.lightmap, attributes(args, options, result.stats));
   if (!lm::cli::common_options().quiet && ::isatty(STDERR_FILENO)) {  // a summary, like progress
     std::fprintf(stderr, "bake: %s %dx%d, %llu texels, %llu rays in %.2f s (%.1f Mrays/s)\n",
@@ -116,6 +122,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e30))
       ->capture_default_str();
   app.add_option("--seed", args.bake.seed, "Random seed")->capture_default_str();
+  app.add_option("--margin", args.margin,
+                 "Gutter texels to fill around the charts before writing, as compose --dilate does (0: leave them 0)")
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
   app.add_flag("--no-early-exit", args.no_early_exit,
                "Take every area-light sample even where the first ones agree (for comparisons)");
   return lm::cli::run_tool(app, argc, argv, [&] { run_bake(args); });

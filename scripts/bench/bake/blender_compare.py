@@ -8,14 +8,14 @@ Usage: scripts/bench/bake/blender_compare.py BUILD_DIR [table|curve] [--scenes .
 Both modes: `unwrap` gives a shipped scene (scenes/NAME.gltf) its lightmap
 UVs (TEXCOORD_1); `bake` and Blender (blender_bake.py, headless) bake direct
 diffuse light into them at the same resolution and sample count with the
-same number of threads, and both fill 2 texels of gutter (Blender's bake
-margin; our `compose --dilate 2`, as the pipeline does), so that bilinear
-lookups at chart borders do not read black; `evaluate` measures both
+same number of threads, and both fill 2 texels of gutter in the same call
+(Blender's bake margin; our `bake --margin 2`, compose's fill), so that
+bilinear lookups at chart borders do not read black; `evaluate` measures both
 lightmaps against the same reference irradiance (--reference-samples shadow
 rays per emitter triangle, so that the reference's own noise stays below the
-bakes'). Our time is the whole `bake` and `compose` processes (reading the
-scene and building the BVH included); Blender's is its bake call alone, so
-the speed-up is a lower bound.
+bakes'). Our time is the whole `bake` process (reading the scene and
+building the BVH included); Blender's is its bake call alone, so the
+speed-up is a lower bound.
 
 table (issue 3): every --scenes × --resolutions at one sample count (default
 64), ours with its defaults and with --no-early-exit; writes the table
@@ -41,7 +41,7 @@ import sys
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
-MARGIN = 2  # texels of gutter fill on both sides: Blender's bake margin, our compose --dilate
+MARGIN = 2  # texels of gutter fill on both sides: Blender's bake margin, our bake --margin
 
 
 def blender_env():
@@ -77,14 +77,11 @@ def unwrap(build, name, resolution, work):
 
 
 def bake_ours(build, mesh, resolution, samples, supersample, early_exit, threads, out):
-    """Seconds of our bake and gutter-fill processes; the filled lightmap goes to `out`."""
-    baked = out.with_suffix(".bake.exr")
+    """Seconds of our bake process, gutter fill included; the filled lightmap goes to `out`."""
     options = ["--samples", samples, "--supersample", supersample] + ([] if early_exit else ["--no-early-exit"])
-    bake_seconds, _ = timed([build / "bin" / "bake", mesh, "-o", baked, "--resolution", resolution,
-                             "--threads", threads, "--quiet"] + options)
-    fill_seconds, _ = timed([build / "bin" / "compose", "--direct", baked, "--dilate", MARGIN,
-                             "--pixel-type", "float", "-o", out, "--threads", threads, "--quiet"])
-    return bake_seconds + fill_seconds
+    seconds, _ = timed([build / "bin" / "bake", mesh, "-o", out, "--resolution", resolution, "--margin", MARGIN,
+                        "--threads", threads, "--quiet"] + options)
+    return seconds
 
 
 def bake_blender(mesh, resolution, samples, threads, out):
@@ -135,7 +132,7 @@ def compare(build, name, resolution, samples, args):
 
 
 def table(rows, threads, started):
-    lines = ["| scene | res | samples | ours | ours (s, bake + fill processes) | Blender bake call (s) | "
+    lines = ["| scene | res | samples | ours | ours (s, bake process with --margin) | Blender bake call (s) | "
              "Blender process (s) | speed-up (bake call / ours) | RMSE lx ours | RMSE lx Blender | "
              "transitions RMSE ours | Blender |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -205,7 +202,7 @@ def plot(rows, path, title):
                             xytext=(3, 3))
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("bake time, s (ours: bake + fill processes; Cycles: its bake call)")
+        ax.set_xlabel("bake time, s (ours: the bake process with --margin; Cycles: its bake call)")
         ax.set_ylabel(f"RMSE {what}, lx")
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=7)

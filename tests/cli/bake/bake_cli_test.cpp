@@ -148,6 +148,31 @@ TEST(BakeCli, OneAndTwoThreadsWriteTheSameBytes) {
   }
 }
 
+// --margin fills the gutter in the bake's process: the same texels as the
+// pipeline's fill by compose (--dilate), and the gutter really is filled.
+TEST(BakeCli, MarginFillsTheGutterAsComposeDoes) {
+  const fs::path dir = lm::test::scratch_dir();
+  PlaneGltf gltf;
+  gltf.uv_scale = 0.5;  // the plane covers the lower left quarter: the rest is gutter
+  const std::string scene = gltf.write(dir);
+  const fs::path raw = dir / "raw.exr", filled = dir / "filled.exr", composed = dir / "composed.exr";
+  const std::string common = quote(scene) + " --resolution 16 --quiet -o ";
+  ASSERT_EQ(lm::test::run("bake", common + quote(raw)).exit_code, 0);
+  const auto run = lm::test::run("bake", common + quote(filled) + " --margin 2");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(lm::test::run("compose", "--direct " + quote(raw) + " --dilate 2 --pixel-type float --quiet -o " +
+                                         quote(composed)).exit_code, 0);
+  const lm::exr::ExrFile ours = lm::exr::read_exr(filled.string());
+  const lm::Image theirs = lm::exr::read_exr(composed.string()).image;
+  EXPECT_EQ(ours.attributes.at("bake:margin"), "2");
+  for (const char* c : {"R", "G", "B", "A"}) EXPECT_EQ(ours.image.channel(c).texels, theirs.channel(c).texels) << c;
+  const auto& R = ours.image.channel("R").texels;
+  const auto& A = ours.image.channel("A").texels;
+  EXPECT_EQ(A[ours.image.offset(9, 3)], 0.0f);  // two texels right of the chart: gutter
+  EXPECT_GT(R[ours.image.offset(9, 3)], 0.0f);
+  EXPECT_EQ(R[ours.image.offset(10, 3)], 0.0f);  // three texels right: beyond the margin
+}
+
 TEST(BakeCli, MeshWithoutLightmapUvsSaysToRunUnwrap) {
   const fs::path dir = lm::test::scratch_dir();
   PlaneGltf gltf;
