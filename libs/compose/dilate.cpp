@@ -2,21 +2,22 @@
 
 #include <cassert>
 #include <cstdint>
+#include <utility>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 namespace lm::compose {
 
-Image dilate(const Image& lightmap, int texels) {
+Image dilate(Image lightmap, int texels) {
   assert(texels >= 0);
   const int w = lightmap.width, h = lightmap.height;
   const int alpha = lightmap.channel_index("A");
   if (alpha < 0) lightmap.channel("A");  // throws the "no channel" error
-  Image out = lightmap;
+  Image out = std::move(lightmap);
   // filled[i]: the texel holds a value the next ring may average.
-  std::vector<std::uint8_t> filled(lightmap.texel_count());
-  for (std::size_t i = 0; i < filled.size(); ++i) filled[i] = lightmap.channels[std::size_t(alpha)].texels[i] > 0.0f;
+  std::vector<std::uint8_t> filled(out.texel_count());
+  for (std::size_t i = 0; i < filled.size(); ++i) filled[i] = out.channels[std::size_t(alpha)].texels[i] > 0.0f;
 
   std::vector<std::uint8_t> next = filled;
   for (int ring = 0; ring < texels; ++ring) {

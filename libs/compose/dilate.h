@@ -14,6 +14,7 @@ namespace lm::compose {
 /// neighbours that are chart texels or belong to rings < k. Chart texels, A,
 /// and gutter texels farther than `texels` keep their values. `lightmap`
 /// must have an A channel (throws lm::Error otherwise); `texels` >= 0.
-Image dilate(const Image& lightmap, int texels);
+/// Fills in place: pass an rvalue to spare the copy.
+Image dilate(Image lightmap, int texels);
 
 }  // namespace lm::compose

@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 
@@ -84,7 +85,7 @@ void run_bake(Args& args) {
     lm::cli::Progress progress("bake");
     result = lm::bake::bake(prepared, options, args.input, [&progress](double f) { progress.update(f); });
   }
-  if (args.margin > 0) result.lightmap = lm::compose::dilate(result.lightmap, args.margin);
+  if (args.margin > 0) result.lightmap = lm::compose::dilate(std::move(result.lightmap), args.margin);
   lm::exr::write_exr(args.output, result.lightmap, attributes(args, options, result.stats));
   if (!lm::cli::common_options().quiet && ::isatty(STDERR_FILENO)) {  // a summary, like progress
     std::fprintf(stderr, "bake: %s %dx%d, %llu texels, %llu rays in %.2f s (%.1f Mrays/s)\n",

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -126,7 +127,7 @@ void run_compose(const Args& args) {
   if (!args.seams.empty()) inputs.push_back(args.seams);
   const int padding = scene.atlas.padding > 0 ? scene.atlas.padding : 2;
   const int dilation = args.dilate >= 0 ? args.dilate : padding;
-  image = dilate(image, dilation);
+  image = dilate(std::move(image), dilation);
 
   lm::exr::Attributes attributes = lm::cli::provenance("compose", inputs);
   attributes["compose:expression"] = expression.to_string();
