@@ -7,6 +7,10 @@
 #include "bake/sampling.h"
 #include "core/random.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace lm::bake {
 
 using lm::trace::OcclusionRay;
@@ -100,6 +104,7 @@ struct FramePoint {
   Eigen::Vector3f n, ng;                      ///< unit shading and geometric normals
   Eigen::Vector3f lift;                       ///< ray offset × ng
   Eigen::Vector3f origin_front, origin_back;  ///< world ray origins lifted to either side
+  bool sees_all_uniformly = false;            ///< every light is `uniform` from here
 };
 
 struct LightFrame {
@@ -139,6 +144,7 @@ struct LightFrame {
     f.lift = lift.cast<float>();
     f.origin_front = front.cast<float>();
     f.origin_back = (sp.p - lift).cast<float>();
+    f.sees_all_uniformly = true;
     for (std::size_t k = 0; k < lights.size(); ++k) {
       const AreaLight& a = set.area[std::size_t(lights[k].index)];
       SeenLight& s = seen[j * lights.size() + k];
@@ -153,6 +159,7 @@ struct LightFrame {
       }
       s.uniform = all_facing && along * along >= 1e-4 * reach2;
       s.tfar = s.uniform ? float(std::max(0.0, 1.0 - double(eps) / along)) : 0.0f;
+      f.sees_all_uniformly = f.sees_all_uniformly && s.uniform;
     }
   }
 };
@@ -166,9 +173,10 @@ struct FrameSample {
   Eigen::Vector3f d;
 };
 
+constexpr float kBelowOne = 1.0f - 0x1.0p-24f;
+
 inline FrameSample frame_sample(const LightFrame& frame, std::size_t j, Bits02 bits, std::uint32_t sx,
                                 std::uint32_t sy) {
-  constexpr float kBelowOne = 1.0f - 0x1.0p-24f;
   float ux = float((bits.x ^ sx) >> 8) * 0x1.0p-24f;  // 24 bits: exact in float, in [0, 1)
   const float uy = float((bits.y ^ sy) >> 8) * 0x1.0p-24f;
   const auto k = std::size_t(std::upper_bound(frame.cdf.begin(), frame.cdf.end() - 1, ux) - frame.cdf.begin());
@@ -220,16 +228,24 @@ Vector3d frame_estimate(const LightSet& lights, const LightFrame& frame, std::si
 // (few points are in a penumbra). Kept per thread and only ever grown, so
 // that passes allocate nothing once warm.
 struct AreaPass {
-  std::vector<Bits02> sequence;
+  std::vector<std::uint32_t> bits_x, bits_y;  ///< the (0,2) bits of the pass's samples, unshifted
   std::vector<OcclusionRay> rays;
   std::vector<std::uint32_t> sample;
   std::vector<std::size_t> ray_begin;
   std::size_t count = 0;  ///< rays of this pass
 
+  std::size_t samples() const { return bits_x.size(); }
+  Bits02 bits(std::size_t s) const { return {bits_x[s], bits_y[s]}; }
+
   void start(int first, int last, std::size_t points) {
-    sequence.clear();
-    for (int s = first; s < last; ++s) sequence.push_back(bits_02(std::uint32_t(s)));
-    const std::size_t most = points * sequence.size();
+    bits_x.clear();
+    bits_y.clear();
+    for (int s = first; s < last; ++s) {
+      const Bits02 bits = bits_02(std::uint32_t(s));
+      bits_x.push_back(bits.x);
+      bits_y.push_back(bits.y);
+    }
+    const std::size_t most = points * samples();
     if (rays.size() < most) {
       rays.resize(most);
       sample.resize(most);
@@ -239,16 +255,137 @@ struct AreaPass {
   }
 };
 
+// Four samples of one point in one SSE2 register each, for a point that
+// sees every light uniformly (a lit floor under an emitter): frame_sample's
+// arithmetic in the same order (IEEE sqrt, min and products lane by lane),
+// so the rays carry the same bits as one by one. The baseline ISA has no
+// gathers: each lane's light is selected by comparing its coordinate with
+// the picker's bounds, light after light (as upper_bound: the last light
+// whose interval starts at or below it), hence only for a few lights.
+constexpr std::size_t kMostLaneLights = 4;
+#if defined(__SSE2__)
+constexpr std::size_t kLanes = 4;
+
+// The lights of point j broadcast to every lane, for selecting each lane's
+// by bits: light 0's fields, then per later light the XOR of its fields with
+// the previous light's, applied where the lane reaches it (the lanes reaching
+// light k also reach every light before it, so the XORs telescope).
+enum Field { kLow, kInverse, kTfar, kPx, kPy, kPz, kAx, kAy, kAz, kBx, kBy, kBz, kFields };
+
+struct LaneLights {
+  __m128 bound[kMostLaneLights];  ///< where each light's interval starts
+  __m128 change[kMostLaneLights][kFields];
+
+  LaneLights(const LightFrame& frame, std::size_t j) {
+    __m128 previous[kFields];
+    for (std::size_t k = 0; k < frame.lights.size(); ++k) {
+      const FrameLight& light = frame.lights[k];
+      const SeenLight& seen = frame.seen_light(j, k);
+      const float values[kFields] = {light.low,      light.inverse_probability, seen.tfar,
+                                     seen.to_p0.x(), seen.to_p0.y(),            seen.to_p0.z(),
+                                     light.e1.x(),   light.e1.y(),              light.e1.z(),
+                                     light.e2.x(),   light.e2.y(),              light.e2.z()};
+      bound[k] = _mm_set1_ps(k == 0 ? 0.0f : frame.cdf[k - 1]);
+      for (int f = 0; f < kFields; ++f) {
+        const __m128 value = _mm_set1_ps(values[f]);
+        change[k][f] = k == 0 ? value : _mm_xor_ps(value, previous[f]);
+        previous[f] = value;
+      }
+    }
+  }
+};
+
+// Per lane, field f of its light; `reaches[k]`: the lanes whose coordinate reaches light k.
+template <std::size_t L>
+inline __m128 select(const LaneLights& lights, const __m128* reaches, Field f) {
+  __m128 value = lights.change[0][f];
+  for (std::size_t k = 1; k < L; ++k) value = _mm_xor_ps(value, _mm_and_ps(reaches[k], lights.change[k][f]));
+  return value;
+}
+
+inline __m128 unit_floats(const std::uint32_t* bits, std::uint32_t shift) {
+  const __m128i shifted = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(bits)),
+                                        _mm_set1_epi32(int(shift)));
+  return _mm_mul_ps(_mm_cvtepi32_ps(_mm_srli_epi32(shifted, 8)), _mm_set1_ps(0x1.0p-24f));
+}
+
+// Samples [s, s + kLanes) of one point seeing L lights: their rays to `rays` (Embree's
+// layout: (origin, tnear = 0), (direction, time = 0), (tfar, mask, id = 0, flags = 0)).
+template <std::size_t L>
+void lane_rays(const LaneLights& lights, __m128 origin, const AreaPass& pass, std::size_t s, const Visibility& v,
+               OcclusionRay* rays) {
+  const __m128 ux = unit_floats(&pass.bits_x[s], v.shift_x), uy = unit_floats(&pass.bits_y[s], v.shift_y);
+  __m128 reaches[L];
+  for (std::size_t k = 1; k < L; ++k) reaches[k] = _mm_cmpge_ps(ux, lights.bound[k]);
+  const __m128 scaled =
+      _mm_mul_ps(_mm_sub_ps(ux, select<L>(lights, reaches, kLow)), select<L>(lights, reaches, kInverse));
+  const __m128 r = _mm_sqrt_ps(_mm_min_ps(scaled, _mm_set1_ps(kBelowOne)));
+  const __m128 a = _mm_mul_ps(r, _mm_sub_ps(_mm_set1_ps(1.0f), uy)), b = _mm_mul_ps(r, uy);
+  __m128 d[4];
+  for (int c = 0; c < 3; ++c) {
+    const __m128 p = select<L>(lights, reaches, Field(kPx + c)), e1 = select<L>(lights, reaches, Field(kAx + c)),
+                 e2 = select<L>(lights, reaches, Field(kBx + c));
+    d[c] = _mm_add_ps(_mm_add_ps(p, _mm_mul_ps(a, e1)), _mm_mul_ps(b, e2));
+  }
+  d[3] = _mm_setzero_ps();
+  __m128 end[4] = {select<L>(lights, reaches, kTfar), _mm_castsi128_ps(_mm_set1_epi32(-1)), _mm_setzero_ps(),
+                   _mm_setzero_ps()};
+  _MM_TRANSPOSE4_PS(d[0], d[1], d[2], d[3]);
+  _MM_TRANSPOSE4_PS(end[0], end[1], end[2], end[3]);
+  static_assert(sizeof(OcclusionRay) == 12 * sizeof(float), "OcclusionRay is three SSE registers");
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    float* ray = reinterpret_cast<float*>(rays + l);
+    _mm_storeu_ps(ray, origin);
+    _mm_storeu_ps(ray + 4, d[l]);
+    _mm_storeu_ps(ray + 8, end[l]);
+  }
+}
+
+template <std::size_t L>
+std::size_t add_lanes(const LightFrame& frame, std::size_t j, const Visibility& v, AreaPass& pass) {
+  const LaneLights lights(frame, j);
+  const Eigen::Vector3f& o = frame.points[j].origin_front;
+  const __m128 origin = _mm_setr_ps(o.x(), o.y(), o.z(), 0.0f);
+  OcclusionRay* rays = pass.rays.data() + pass.count;
+  std::uint32_t* sample = pass.sample.data() + pass.count;
+  std::size_t s = 0;
+  for (; s + kLanes <= pass.samples(); s += kLanes, rays += kLanes, sample += kLanes) {
+    lane_rays<L>(lights, origin, pass, s, v, rays);
+    const __m128i index = _mm_add_epi32(_mm_set1_epi32(int(s)), _mm_setr_epi32(0, 1, 2, 3));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(sample), index);
+  }
+  pass.count += s;
+  return s;
+}
+
+// The rays of every whole group of kLanes samples of point j; returns the first sample left.
+std::size_t add_uniform_lanes(const LightFrame& frame, std::size_t j, const Visibility& v, AreaPass& pass) {
+  switch (frame.lights.size()) {
+    case 1: return add_lanes<1>(frame, j, v, pass);
+    case 2: return add_lanes<2>(frame, j, v, pass);
+    case 3: return add_lanes<3>(frame, j, v, pass);
+    case 4: return add_lanes<4>(frame, j, v, pass);
+    default: return 0;
+  }
+}
+#else
+constexpr std::size_t kLanes = 1;  // no lanes: every sample goes through frame_sample
+std::size_t add_uniform_lanes(const LightFrame&, std::size_t, const Visibility&, AreaPass&) { return 0; }
+#endif
+
 // Builds the shadow rays of the pass for the points `which`: one per sample
 // whose light point and receiver face each other (written at every sample,
 // kept by advancing only then, so the loop does not branch on it).
 void build_area_rays(const LightFrame& frame, const std::vector<std::size_t>& which,
                      const std::vector<Visibility>& vis, std::size_t begin, AreaPass& pass) {
+  const bool lanes_fit = kLanes > 1 && frame.lights.size() <= kMostLaneLights;
   for (std::size_t i : which) {
     const std::size_t j = i - begin;
     const Visibility& v = vis[j];
-    for (std::size_t s = 0; s < pass.sequence.size(); ++s) {
-      const FrameSample sample = frame_sample(frame, j, pass.sequence[s], v.shift_x, v.shift_y);
+    std::size_t s = 0;
+    if (lanes_fit && frame.points[j].sees_all_uniformly) s = add_uniform_lanes(frame, j, v, pass);
+    for (; s < pass.samples(); ++s) {
+      const FrameSample sample = frame_sample(frame, j, pass.bits(s), v.shift_x, v.shift_y);
       const bool kept = frame_shadow_ray(frame, j, sample, pass.rays[pass.count]);
       pass.sample[pass.count] = std::uint32_t(s);
       pass.count += kept ? 1 : 0;
@@ -271,7 +408,7 @@ void tally_area_rays(const LightSet& lights, const LightFrame& frame, const std:
     v.visible += int(last - first) - blocked;
     if (!v.is_penumbra()) continue;
     for (std::size_t k = first; k < last; ++k) {
-      const FrameSample sample = frame_sample(frame, j, pass.sequence[pass.sample[k]], v.shift_x, v.shift_y);
+      const FrameSample sample = frame_sample(frame, j, pass.bits(pass.sample[k]), v.shift_x, v.shift_y);
       const Vector3d f = frame_estimate(lights, frame, j, sample);
       v.sum_f += f;
       if (!lm::trace::is_blocked(pass.rays[k])) v.sum_fv += f;
