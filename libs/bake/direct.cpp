@@ -270,7 +270,7 @@ constexpr std::size_t kLanes = 4;
 // by bits: light 0's fields, then per later light the XOR of its fields with
 // the previous light's, applied where the lane reaches it (the lanes reaching
 // light k also reach every light before it, so the XORs telescope).
-enum Field { kLow, kInverse, kTfar, kPx, kPy, kPz, kAx, kAy, kAz, kBx, kBy, kBz, kFields };
+enum Field { kLow, kInverse, kTfar, kPx, kPy, kPz, kAx, kAy, kAz, kBx, kBy, kBz, kNx, kNy, kNz, kFields };
 
 struct LaneLights {
   __m128 bound[kMostLaneLights];  ///< where each light's interval starts
@@ -281,10 +281,11 @@ struct LaneLights {
     for (std::size_t k = 0; k < frame.lights.size(); ++k) {
       const FrameLight& light = frame.lights[k];
       const SeenLight& seen = frame.seen_light(j, k);
-      const float values[kFields] = {light.low,      light.inverse_probability, seen.tfar,
-                                     seen.to_p0.x(), seen.to_p0.y(),            seen.to_p0.z(),
-                                     light.e1.x(),   light.e1.y(),              light.e1.z(),
-                                     light.e2.x(),   light.e2.y(),              light.e2.z()};
+      const float values[kFields] = {light.low,       light.inverse_probability, seen.tfar,
+                                     seen.to_p0.x(),  seen.to_p0.y(),            seen.to_p0.z(),
+                                     light.e1.x(),    light.e1.y(),              light.e1.z(),
+                                     light.e2.x(),    light.e2.y(),              light.e2.z(),
+                                     light.normal.x(), light.normal.y(),         light.normal.z()};
       bound[k] = _mm_set1_ps(k == 0 ? 0.0f : frame.cdf[k - 1]);
       for (int f = 0; f < kFields; ++f) {
         const __m128 value = _mm_set1_ps(values[f]);
@@ -309,24 +310,31 @@ inline __m128 unit_floats(const std::uint32_t* bits, std::uint32_t shift) {
   return _mm_mul_ps(_mm_cvtepi32_ps(_mm_srli_epi32(shifted, 8)), _mm_set1_ps(0x1.0p-24f));
 }
 
-// Samples [s, s + kLanes) of one point seeing L lights: their rays to `rays` (Embree's
-// layout: (origin, tnear = 0), (direction, time = 0), (tfar, mask, id = 0, flags = 0)).
+// Samples [s, s + kLanes) of one point seeing L lights: which lights each
+// lane reaches and the offsets d from the front ray origin to their light points.
 template <std::size_t L>
-void lane_rays(const LaneLights& lights, __m128 origin, const AreaPass& pass, std::size_t s, const Visibility& v,
-               OcclusionRay* rays) {
+void lane_offsets(const LaneLights& lights, const AreaPass& pass, std::size_t s, const Visibility& v,
+                  __m128* reaches, __m128* d) {
   const __m128 ux = unit_floats(&pass.bits_x[s], v.shift_x), uy = unit_floats(&pass.bits_y[s], v.shift_y);
-  __m128 reaches[L];
   for (std::size_t k = 1; k < L; ++k) reaches[k] = _mm_cmpge_ps(ux, lights.bound[k]);
   const __m128 scaled =
       _mm_mul_ps(_mm_sub_ps(ux, select<L>(lights, reaches, kLow)), select<L>(lights, reaches, kInverse));
   const __m128 r = _mm_sqrt_ps(_mm_min_ps(scaled, _mm_set1_ps(kBelowOne)));
   const __m128 a = _mm_mul_ps(r, _mm_sub_ps(_mm_set1_ps(1.0f), uy)), b = _mm_mul_ps(r, uy);
-  __m128 d[4];
   for (int c = 0; c < 3; ++c) {
     const __m128 p = select<L>(lights, reaches, Field(kPx + c)), e1 = select<L>(lights, reaches, Field(kAx + c)),
                  e2 = select<L>(lights, reaches, Field(kBx + c));
     d[c] = _mm_add_ps(_mm_add_ps(p, _mm_mul_ps(a, e1)), _mm_mul_ps(b, e2));
   }
+}
+
+// The same samples' rays to `rays` (Embree's layout: (origin, tnear = 0),
+// (direction, time = 0), (tfar, mask, id = 0, flags = 0)).
+template <std::size_t L>
+void lane_rays(const LaneLights& lights, __m128 origin, const AreaPass& pass, std::size_t s, const Visibility& v,
+               OcclusionRay* rays) {
+  __m128 reaches[L], d[4];
+  lane_offsets<L>(lights, pass, s, v, reaches, d);
   d[3] = _mm_setzero_ps();
   __m128 end[4] = {select<L>(lights, reaches, kTfar), _mm_castsi128_ps(_mm_set1_epi32(-1)), _mm_setzero_ps(),
                    _mm_setzero_ps()};
@@ -339,6 +347,53 @@ void lane_rays(const LaneLights& lights, __m128 origin, const AreaPass& pass, st
     _mm_storeu_ps(ray + 4, d[l]);
     _mm_storeu_ps(ray + 8, end[l]);
   }
+}
+
+// x·y in the order of Eigen's unrolled Vector3f reduction (halves): x0 y0 + (x1 y1 + x2 y2).
+inline __m128 dot3(const __m128* x, const __m128* y) {
+  return _mm_add_ps(_mm_mul_ps(x[0], y[0]), _mm_add_ps(_mm_mul_ps(x[1], y[1]), _mm_mul_ps(x[2], y[2])));
+}
+
+// Adds frame_estimate's f of the samples of every whole group of kLanes to the
+// sums of penumbra point j (rays [first, first + samples), one per sample);
+// the float part in lanes, the double part lane by lane in sample order.
+// Returns the first ray left.
+template <std::size_t L>
+std::size_t add_lane_estimates(const LightSet& set, const LightFrame& frame, std::size_t j, const AreaPass& pass,
+                               std::size_t first, Visibility& v) {
+  const LaneLights lights(frame, j);
+  const FramePoint& point = frame.points[j];
+  const __m128 lift[3] = {_mm_set1_ps(point.lift.x()), _mm_set1_ps(point.lift.y()), _mm_set1_ps(point.lift.z())};
+  const __m128 n[3] = {_mm_set1_ps(point.n.x()), _mm_set1_ps(point.n.y()), _mm_set1_ps(point.n.z())};
+  std::size_t s = 0;
+  for (; s + kLanes <= pass.samples(); s += kLanes) {
+    __m128 reaches[L], d[3], normal[3];
+    lane_offsets<L>(lights, pass, s, v, reaches, d);
+    for (int c = 0; c < 3; ++c) {
+      d[c] = _mm_add_ps(d[c], lift[c]);  // w, from the point itself
+      normal[c] = select<L>(lights, reaches, Field(kNx + c));
+    }
+    alignas(16) float cos_receiver[kLanes], cos_emitter[kLanes], r2[kLanes];
+    _mm_store_ps(cos_receiver, dot3(n, d));
+    _mm_store_ps(cos_emitter, dot3(normal, d));
+    _mm_store_ps(r2, dot3(d, d));
+    int light_bits[L] = {};
+    for (std::size_t k = 1; k < L; ++k) light_bits[k] = _mm_movemask_ps(reaches[k]);
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      std::size_t k = 0;
+      while (k + 1 < L && (light_bits[k + 1] >> l & 1)) ++k;
+      const double c_r = double(cos_receiver[l]), c_e = -double(cos_emitter[l]);
+      Vector3d f = Vector3d::Zero();
+      if (c_r > 0 && c_e > 0) {
+        const AreaLight& light = set.area[std::size_t(frame.lights[k].index)];
+        const double r2d = double(r2[l]);
+        f = light.radiance * (c_r * c_e * light.area / (r2d * r2d * frame.lights[k].probability));
+      }
+      v.sum_f += f;
+      if (!lm::trace::is_blocked(pass.rays[first + s + l])) v.sum_fv += f;
+    }
+  }
+  return first + s;
 }
 
 template <std::size_t L>
@@ -368,9 +423,25 @@ std::size_t add_uniform_lanes(const LightFrame& frame, std::size_t j, const Visi
     default: return 0;
   }
 }
+
+// The estimates of penumbra point j's whole groups of kLanes samples; returns the first ray left.
+std::size_t add_uniform_estimates(const LightSet& set, const LightFrame& frame, std::size_t j, const AreaPass& pass,
+                                  std::size_t first, Visibility& v) {
+  switch (frame.lights.size()) {
+    case 1: return add_lane_estimates<1>(set, frame, j, pass, first, v);
+    case 2: return add_lane_estimates<2>(set, frame, j, pass, first, v);
+    case 3: return add_lane_estimates<3>(set, frame, j, pass, first, v);
+    case 4: return add_lane_estimates<4>(set, frame, j, pass, first, v);
+    default: return first;
+  }
+}
 #else
 constexpr std::size_t kLanes = 1;  // no lanes: every sample goes through frame_sample
 std::size_t add_uniform_lanes(const LightFrame&, std::size_t, const Visibility&, AreaPass&) { return 0; }
+std::size_t add_uniform_estimates(const LightSet&, const LightFrame&, std::size_t, const AreaPass&, std::size_t first,
+                                  Visibility&) {
+  return first;
+}
 #endif
 
 // Builds the shadow rays of the pass for the points `which`: one per sample
@@ -399,6 +470,7 @@ void build_area_rays(const LightFrame& frame, const std::vector<std::size_t>& wh
 // sample order.
 void tally_area_rays(const LightSet& lights, const LightFrame& frame, const std::vector<std::size_t>& which,
                      std::size_t begin, const AreaPass& pass, std::vector<Visibility>& vis) {
+  const bool lanes_fit = kLanes > 1 && frame.lights.size() <= kMostLaneLights;
   for (std::size_t m = 0; m < which.size(); ++m) {
     const std::size_t j = which[m] - begin, first = pass.ray_begin[m], last = pass.ray_begin[m + 1];
     Visibility& v = vis[j];
@@ -407,7 +479,9 @@ void tally_area_rays(const LightSet& lights, const LightFrame& frame, const std:
     v.blocked += blocked;
     v.visible += int(last - first) - blocked;
     if (!v.is_penumbra()) continue;
-    for (std::size_t k = first; k < last; ++k) {
+    std::size_t k = first;
+    if (lanes_fit && frame.points[j].sees_all_uniformly) k = add_uniform_estimates(lights, frame, j, pass, first, v);
+    for (; k < last; ++k) {
       const FrameSample sample = frame_sample(frame, j, pass.bits(pass.sample[k]), v.shift_x, v.shift_y);
       const Vector3d f = frame_estimate(lights, frame, j, sample);
       v.sum_f += f;
