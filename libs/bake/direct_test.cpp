@@ -241,6 +241,43 @@ TEST(Direct, SoftShadowConvergesToTheClosedFormAtLeastAsFastAsOneOverRootN) {
   EXPECT_LT(errors[2], 0.02);
 }
 
+// A red emitter [-0.5, 0] and a blue one [0, 0.5] (× [-0.5, 0.5], height 2)
+// behind the blocker x < 0 at height 1: the point (x, y, 0) sees the part
+// lx > −x of each, so each channel has its own rectangle formula. Four
+// emitter triangles share the power pick (the four-light case of the
+// sample lanes, whose lights are told apart per lane): a lane given another
+// light's edges or offset would bias a channel far beyond the tolerance.
+TEST(Direct, TwoColouredEmittersEachCastTheirOwnPenumbra) {
+  lm::scene::Scene scene = plane_scene();
+  test::add_quad(scene, -0.5, 0.0, -0.5, 0.5, 2.0, test::add_material(scene, Vector3d::Zero(), Vector3d(10, 0, 0)), true);
+  test::add_quad(scene, 0.0, 0.5, -0.5, 0.5, 2.0, test::add_material(scene, Vector3d::Zero(), Vector3d(0, 0, 10)), true);
+  test::add_quad(scene, -10, 0.0, -10, 10, 1.0, test::add_material(scene, Vector3d(0.5, 0.5, 0.5)), true);
+  const int res = 64;
+  BakeOptions options;
+  options.resolution = res;
+  options.samples = 256;
+  options.early_exit_samples = 0;
+  const BakeResult r = bake_scene(scene, options);
+  const double lows[2] = {-0.5, 0.0};  // red, blue
+  for (int light = 0; light < 2; ++light) {
+    const double lo = lows[light], hi = lo + 0.5;
+    double sum = 0;
+    int count = 0;
+    for (int y = 0; y < res; ++y) {
+      for (int x = 0; x < res; ++x) {
+        const double px = texel_world(x, res, kSize), py = texel_world(y, res, kSize);
+        if (std::abs(px) >= 0.45 || std::abs(py) > 1.0) continue;
+        const double open = test::rectangle_irradiance(10, lo, hi, -0.5, 0.5, 2.0, px, py);
+        const double expected = test::rectangle_irradiance(10, std::clamp(-px, lo, hi), hi, -0.5, 0.5, 2.0, px, py);
+        const double e = (r.lightmap.at(light == 0 ? 0 : 2, x, y) - expected) / open;
+        sum += e * e;
+        ++count;
+      }
+    }
+    EXPECT_LT(std::sqrt(sum / count), 0.02) << (light == 0 ? "red" : "blue");
+  }
+}
+
 TEST(Direct, EarlyExitKeepsLitAndShadowedTexelsExactAndSkipsTheirRays) {
   const Penumbra setup;
   const BakeScene prepared = prepare(setup.scene, "test.gltf");
