@@ -133,7 +133,7 @@ Vector3d area_irradiance(const AreaLight& light, const Vector3d& p, const Vector
   double sum = 0.0;
   for (int i = 0; i < count; ++i) {
     const Vector3d& a = unit[i];
-    const Vector3d& b = unit[(i + 1) % count];
+    const Vector3d& b = unit[i + 1 == count ? 0 : i + 1];  // no integer division in the hot loop
     const Vector3d c = a.cross(b);
     const double sine = c.norm();
     if (sine > 0.0) sum += angle(sine, a.dot(b)) * n.dot(c) / sine;
