@@ -36,29 +36,62 @@ void node_sums(const Lattice& L, int i, int j, F&& add) {
   if (j > 0) add(L.ev_w[std::size_t(j - 1) * std::size_t(W + 1) + std::size_t(i)], L.node(i, j - 1));
 }
 
-// visit(n, sw, sx, sy) at every node n, rows in parallel (for_rows): sw is
-// Σ w over its springs, (sx, sy) is Σ w·e_m over its neighbours m.
+// visit(n, sw, s) at every node n of row j: sw is Σ w over its springs, s
+// is Σ w·e_m over its neighbours m (one coordinate). Interior nodes have
+// all four springs, so their sums are written out in node_sums' order (E,
+// W, S, N; the same bits) without its bounds tests, which lets the compiler
+// vectorize the row; one coordinate at a time keeps the loop within the
+// compiler's alias checks.
 template <class F>
-void for_each_node_sum(const Lattice& L, const std::vector<double>& ex, const std::vector<double>& ey, F&& visit) {
-  for_rows(L, [&](int j) {
-    for (int i = 0; i <= L.W; ++i) {
-      const std::size_t n = L.node(i, j);
-      double sw = 0, sx = 0, sy = 0;
-      node_sums(L, i, j, [&](double w, std::size_t m) { sw += w, sx += w * ex[m], sy += w * ey[m]; });
-      visit(n, sw, sx, sy);
-    }
-  });
+void row_node_sums(const Lattice& L, int j, const std::vector<double>& e, F&& visit) {
+  const int W = L.W, H = L.H;
+  auto bordered = [&](int i) {
+    double sw = 0, s = 0;
+    node_sums(L, i, j, [&](double w, std::size_t m) { sw += w, s += w * e[m]; });
+    visit(L.node(i, j), sw, s);
+  };
+  if (j == 0 || j == H || W < 2) {
+    for (int i = 0; i <= W; ++i) bordered(i);
+    return;
+  }
+  bordered(0);
+  const double* we = &L.eh_w[std::size_t(j) * std::size_t(W)];  // the spring east of node i is we[i]
+  const double* wd = &L.ev_w[std::size_t(j) * std::size_t(W + 1)];
+  const double* wu = &L.ev_w[std::size_t(j - 1) * std::size_t(W + 1)];
+  const double* here = &e[L.node(0, j)];
+  const double *above = &e[L.node(0, j - 1)], *below = &e[L.node(0, j + 1)];
+  const std::size_t row = L.node(0, j);
+  for (int i = 1; i < W; ++i) {
+    const double sw = 0.0 + we[i] + we[i - 1] + wd[i] + wu[i];
+    const double s = 0.0 + we[i] * here[i + 1] + we[i - 1] * here[i - 1] + wd[i] * below[i] + wu[i] * above[i];
+    visit(row + std::size_t(i), sw, s);
+  }
+  bordered(W);
+}
+
+// The coordinates `hold` marks set to 0 in row j of (x, y).
+void zero_held(const Lattice& L, int j, const std::uint8_t* hold, std::vector<double>& x, std::vector<double>& y) {
+  for (std::size_t n = L.node(0, j); n <= L.node(L.W, j); ++n) {
+    if (hold[n] & kHoldX) x[n] = 0.0;
+    if (hold[n] & kHoldY) y[n] = 0.0;
+  }
 }
 
 // Damped Jacobi sweeps on A e = r, both coordinates, with the coordinates
-// `hold` marks kept at 0; `t` is scratch of the same size.
+// `hold` marks kept at 0; `t` is scratch of the same size. The held
+// coordinates are cleared after each row, which leaves the row's loops
+// free of tests.
 void smooth(const Lattice& L, const std::uint8_t* hold, const std::vector<double>& rx, const std::vector<double>& ry,
             std::vector<double>& ex, std::vector<double>& ey, std::vector<double>& tx, std::vector<double>& ty,
             int sweeps) {
+  auto jacobi = [](const std::vector<double>& r, const std::vector<double>& e, std::vector<double>& t) {
+    return [&](std::size_t n, double sw, double s) { t[n] = e[n] + kOmega * ((r[n] + s) / sw - e[n]); };
+  };
   for (int s = 0; s < sweeps; ++s) {
-    for_each_node_sum(L, ex, ey, [&](std::size_t n, double sw, double sx, double sy) {
-      tx[n] = (hold[n] & kHoldX) ? 0.0 : ex[n] + kOmega * ((rx[n] + sx) / sw - ex[n]);
-      ty[n] = (hold[n] & kHoldY) ? 0.0 : ey[n] + kOmega * ((ry[n] + sy) / sw - ey[n]);
+    for_rows(L, [&](int j) {
+      row_node_sums(L, j, ex, jacobi(rx, ex, tx));
+      row_node_sums(L, j, ey, jacobi(ry, ey, ty));
+      zero_held(L, j, hold, tx, ty);
     });
     ex.swap(tx);
     ey.swap(ty);
@@ -68,9 +101,28 @@ void smooth(const Lattice& L, const std::uint8_t* hold, const std::vector<double
 // o = A e on the coordinates `hold` leaves free (0 on the others).
 void apply_springs(const Lattice& L, const std::uint8_t* hold, const std::vector<double>& ex,
                    const std::vector<double>& ey, std::vector<double>& ox, std::vector<double>& oy) {
-  for_each_node_sum(L, ex, ey, [&](std::size_t n, double sw, double sx, double sy) {
-    ox[n] = (hold[n] & kHoldX) ? 0.0 : sw * ex[n] - sx;
-    oy[n] = (hold[n] & kHoldY) ? 0.0 : sw * ey[n] - sy;
+  auto product = [](const std::vector<double>& e, std::vector<double>& o) {
+    return [&](std::size_t n, double sw, double s) { o[n] = sw * e[n] - s; };
+  };
+  for_rows(L, [&](int j) {
+    row_node_sums(L, j, ex, product(ex, ox));
+    row_node_sums(L, j, ey, product(ey, oy));
+    zero_held(L, j, hold, ox, oy);
+  });
+}
+
+// o = r − A e on the coordinates `hold` leaves free (0 on the others,
+// where r is 0 too).
+void spring_defect(const Lattice& L, const std::uint8_t* hold, const std::vector<double>& rx,
+                   const std::vector<double>& ry, const std::vector<double>& ex, const std::vector<double>& ey,
+                   std::vector<double>& ox, std::vector<double>& oy) {
+  auto defect = [](const std::vector<double>& r, const std::vector<double>& e, std::vector<double>& o) {
+    return [&](std::size_t n, double sw, double s) { o[n] = r[n] - (sw * e[n] - s); };
+  };
+  for_rows(L, [&](int j) {
+    row_node_sums(L, j, ex, defect(rx, ex, ox));
+    row_node_sums(L, j, ey, defect(ry, ey, oy));
+    zero_held(L, j, hold, ox, oy);
   });
 }
 
@@ -81,12 +133,20 @@ void locate(int i, int fine_n, int coarse_cells, int& I, double& t) {
   t = double(i - a) / double(b - a);
 }
 
+}  // namespace
+
+AxisMap::AxisMap(int fine_n, int coarse_cells) : cell(std::size_t(fine_n + 1)), t(std::size_t(fine_n + 1)) {
+  for (int i = 0; i <= fine_n; ++i) locate(i, fine_n, coarse_cells, cell[std::size_t(i)], t[std::size_t(i)]);
+}
+
+namespace {
+
+// f_of(m, w) for the four coarse nodes m whose bilinear weights w give
+// fine node (i, j).
 template <class F>
-void for_each_weight(const Lattice& f, const Lattice& c, int i, int j, F&& f_of) {
-  int I, J;
-  double tx, ty;
-  locate(i, f.W, c.W, I, tx);
-  locate(j, f.H, c.H, J, ty);
+void for_each_weight(const Transfer& T, const Lattice& c, int i, int j, F&& f_of) {
+  const int I = T.across.cell[std::size_t(i)], J = T.down.cell[std::size_t(j)];
+  const double tx = T.across.t[std::size_t(i)], ty = T.down.t[std::size_t(j)];
   f_of(c.node(I, J), (1 - tx) * (1 - ty));
   f_of(c.node(I + 1, J), tx * (1 - ty));
   f_of(c.node(I, J + 1), (1 - tx) * ty);
@@ -95,19 +155,30 @@ void for_each_weight(const Lattice& f, const Lattice& c, int i, int j, F&& f_of)
 
 // Restriction: a fine node field summed onto the coarse nodes with the
 // prolongation's weights (its transpose), zero where a coarse node is held.
-void restrict_to_coarse(const Lattice& L, const Lattice& C, const std::vector<double>& x, const std::vector<double>& y,
-                        std::vector<double>& cx, std::vector<double>& cy) {
-  std::fill(cx.begin(), cx.end(), 0.0);
-  std::fill(cy.begin(), cy.end(), 0.0);
-  for (int j = 0; j <= L.H; ++j)
-    for (int i = 0; i <= L.W; ++i) {
-      const std::size_t n = L.node(i, j);
-      for_each_weight(L, C, i, j, [&](std::size_t m, double w) { cx[m] += w * x[n], cy[m] += w * y[n]; });
+// Coarse rows in parallel, each gathering its fine rows in order, so that
+// every coarse node adds its terms in fine node order whatever the threads.
+void restrict_to_coarse(const Lattice& L, const Lattice& C, const Transfer& T, const std::vector<double>& x,
+                        const std::vector<double>& y, std::vector<double>& cx, std::vector<double>& cy) {
+  for_rows(C, [&](int J) {
+    const std::size_t row = C.node(0, J);
+    std::fill(&cx[row], &cx[row] + std::size_t(C.W + 1), 0.0);
+    std::fill(&cy[row], &cy[row] + std::size_t(C.W + 1), 0.0);
+    for (int j = std::max(2 * J - 2, 0); j <= std::min(2 * J + 2, L.H); ++j) {
+      const int below = T.down.cell[std::size_t(j)];  // fine row j lies in coarse cell row `below`
+      if (below != J && below + 1 != J) continue;
+      const double ty = T.down.t[std::size_t(j)], wy = below == J ? 1 - ty : ty;
+      for (int i = 0; i <= L.W; ++i) {
+        const std::size_t n = L.node(i, j), m = row + std::size_t(T.across.cell[std::size_t(i)]);
+        const double tx = T.across.t[std::size_t(i)], w0 = (1 - tx) * wy, w1 = tx * wy;
+        cx[m] += w0 * x[n], cy[m] += w0 * y[n];
+        cx[m + 1] += w1 * x[n], cy[m + 1] += w1 * y[n];
+      }
     }
-  for (std::size_t m = 0; m < C.nodes(); ++m) {
-    if (C.kind[m] & kHoldX) cx[m] = 0.0;
-    if (C.kind[m] & kHoldY) cy[m] = 0.0;
-  }
+    for (std::size_t m = row; m <= row + std::size_t(C.W); ++m) {
+      if (C.kind[m] & kHoldX) cx[m] = 0.0;
+      if (C.kind[m] & kHoldY) cy[m] = 0.0;
+    }
+  });
 }
 
 }  // namespace
@@ -154,6 +225,8 @@ HeldSolver::HeldSolver(const std::vector<Lattice>& levels, std::size_t level)
     Buffers b;
     for (std::vector<double>* v : {&b.rx, &b.ry, &b.ex, &b.ey, &b.tx, &b.ty, &b.ox, &b.oy}) v->assign(levels[k].nodes(), 0.0);
     buffers_.push_back(std::move(b));
+    if (k + 1 < levels.size())
+      transfers_.push_back({AxisMap(levels[k].W, levels[k + 1].W), AxisMap(levels[k].H, levels[k + 1].H)});
   }
   for (std::vector<double>* v : {&px_, &py_, &qx_, &qy_}) v->assign(levels[level].nodes(), 0.0);
   rows_.resize(std::size_t(levels[level].H + 1));
@@ -173,22 +246,17 @@ void HeldSolver::vcycle(std::size_t k) {
     return;
   }
   smooth(L, hold, b.rx, b.ry, b.ex, b.ey, b.tx, b.ty, kSmooth);
-  apply_springs(L, hold, b.ex, b.ey, b.ox, b.oy);
-  for_rows(L, [&](int j) {
-    for (int i = 0; i <= L.W; ++i) {
-      const std::size_t n = L.node(i, j);
-      b.ox[n] = b.rx[n] - b.ox[n], b.oy[n] = b.ry[n] - b.oy[n];
-    }
-  });
+  spring_defect(L, hold, b.rx, b.ry, b.ex, b.ey, b.ox, b.oy);
   const Lattice& C = levels_[k + 1];
   Buffers& cb = buffers_[k + 1 - level_];
-  restrict_to_coarse(L, C, b.ox, b.oy, cb.rx, cb.ry);
+  const Transfer& T = transfers_[k - level_];
+  restrict_to_coarse(L, C, T, b.ox, b.oy, cb.rx, cb.ry);
   vcycle(k + 1);
   for_rows(L, [&](int j) {
     for (int i = 0; i <= L.W; ++i) {
       const std::size_t n = L.node(i, j);
       double px = 0, py = 0;
-      for_each_weight(L, C, i, j, [&](std::size_t m, double w) { px += w * cb.ex[m], py += w * cb.ey[m]; });
+      for_each_weight(T, C, i, j, [&](std::size_t m, double w) { px += w * cb.ex[m], py += w * cb.ey[m]; });
       if (!(hold[n] & kHoldX)) b.ex[n] += px;
       if (!(hold[n] & kHoldY)) b.ey[n] += py;
     }

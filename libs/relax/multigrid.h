@@ -22,6 +22,19 @@ namespace lm::relax::detail {
 /// sum of the spring forces on the node.
 void spring_residual(const Lattice& L, std::vector<double>& rx, std::vector<double>& ry);
 
+/// Where the fine nodes 0..fine_n of one axis sit in the coarse cells:
+/// node i in cell cell[i] at parameter t[i] (bilinear prolongation).
+struct AxisMap {
+  AxisMap(int fine_n, int coarse_cells);
+  std::vector<int> cell;
+  std::vector<double> t;
+};
+
+/// The prolongation from one lattice to the next finer one, per axis.
+struct Transfer {
+  AxisMap across, down;
+};
+
 /// The held correction of `levels[level]` (levels[level+1] must exist); it
 /// keeps its buffers from call to call. The lattices must outlive it.
 class HeldSolver {
@@ -45,6 +58,7 @@ class HeldSolver {
   std::size_t level_;
   std::vector<std::uint8_t> hold_;  ///< per node of levels_[level_]: kHoldX / kHoldY bits
   std::vector<Buffers> buffers_;    ///< per level from level_ down
+  std::vector<Transfer> transfers_; ///< from each level of buffers_ to the next coarser
   std::vector<double> px_, py_, qx_, qy_, rows_;
 };
 
