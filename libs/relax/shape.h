@@ -15,8 +15,12 @@ struct Shape {
   double area = 0;    ///< texels, positive for a positively oriented cell
   double corner = 0;  ///< smallest of the four corner cross products (twice a corner triangle's area)
   double safe = 0;    ///< smallest altitude of a corner triangle, 0 if a corner is not a left turn
-  double width_h = 0; ///< shorter of the two edges along u (texels): the cell's width
-  double width_v = 0; ///< shorter of the two edges along v (texels): the cell's height
+  double width2_h = 0; ///< squared shorter of the two edges along u (texels²)
+  double width2_v = 0; ///< squared shorter of the two edges along v (texels²)
+  /// The cell's width and height (texels); only gutter cells ask for them,
+  /// so the square roots are not taken for every cell.
+  double width_h() const { return std::sqrt(width2_h); }
+  double width_v() const { return std::sqrt(width2_v); }
 };
 
 /// Nodes of cell (i, j) in order (i, j), (i+1, j), (i+1, j+1), (i, j+1):
@@ -46,8 +50,8 @@ inline Shape cell_shape(const Lattice& L, const std::vector<double>& xs, const s
   }
   s.corner = corner;
   s.safe = std::sqrt(alt2);
-  s.width_h = std::sqrt(std::min(len2[0], len2[2]));
-  s.width_v = std::sqrt(std::min(len2[1], len2[3]));
+  s.width2_h = std::min(len2[0], len2[2]);
+  s.width2_v = std::min(len2[1], len2[3]);
   return s;
 }
 

@@ -10,10 +10,15 @@
 // pipeline calls relax (--dynamic): the default schedule, with the top-5 %
 // gain of docs/relax.md §5, and 20 plain steps for the cost of one step.
 // Time is wall time; CPU is that of the whole process (both threads).
+// `warp_hash` identifies the warp a run wrote (its float nodes), so that two
+// builds can be checked to compute the same bytes.
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "exr/exr_io.h"
@@ -24,6 +29,20 @@
 namespace {
 
 constexpr int kPlainSteps = 20;
+
+// FNV-1a over the bits of the warp's nodes as the EXR stores them (float
+// u, then float v); 32 bits, so that a benchmark counter holds it exactly.
+double warp_hash(const lm::relax::RelaxResult& r) {
+  std::uint32_t h = 2166136261u;
+  for (const std::vector<double>* coordinate : {&r.u, &r.v})
+    for (const double c : *coordinate) {
+      const float f = float(c);
+      std::uint32_t bits;
+      std::memcpy(&bits, &f, sizeof bits);
+      for (int k = 0; k < 4; ++k) h = (h ^ ((bits >> (8 * k)) & 0xffu)) * 16777619u;
+    }
+  return double(h);
+}
 
 lm::relax::RelaxResult run(benchmark::State& state, const lm::relax::Gradient& g, lm::relax::Schedule schedule,
                            int plain_steps) {
@@ -42,6 +61,7 @@ lm::relax::RelaxResult run(benchmark::State& state, const lm::relax::Gradient& g
   state.counters["residual"] = r.residual;
   state.counters["move"] = r.move;
   state.counters["max_scale"] = r.max_scale;
+  state.counters["warp_hash"] = warp_hash(r);
   return r;
 }
 
