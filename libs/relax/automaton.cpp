@@ -35,9 +35,6 @@ Automaton::Automaton(Lattice& L, const StepParams& params, int tile)
   node_move_.assign(L.nodes(), 0.0);
   na_ = L.area;
   ns_ = L.safe;
-  rho_.assign(L.energy.size(), 0.0);
-  h_east_.assign(L.cells(), 0.0);
-  h_south_.assign(L.cells(), 0.0);
   if (p_.dynamic) q_.assign(L.cells() * 3, 0.0);
 }
 
@@ -218,71 +215,37 @@ StepStats Automaton::step(bool full) {
   return stats;
 }
 
-// f(i, j, c) for every cell c = (i, j) of the processed tiles, tiles in parallel.
-template <class F>
-void Automaton::for_processed_cells(F&& f) const {
-  const int W = L_.W, H = L_.H;
-  tbb::parallel_for(std::size_t(0), processed_.size(), [&](std::size_t t) {
-    if (!processed_[t]) return;
-    const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
-    for (int j = tj * tile_; j < std::min(H, (tj + 1) * tile_); ++j)
-      for (int i = ti * tile_; i < std::min(W, (ti + 1) * tile_); ++i) f(i, j, L_.cell(i, j));
-  });
-}
-
-bool Automaton::exchanges(int i, int j) const { return L_.chart[L_.cell(i, j)] && (all_ || cell_processed(i, j)); }
-
 // Energy: F = k_cd · H(a_c, a_d) · (e_c/a_c − e_d/a_d) across every edge
 // whose two cells are chart cells of processed tiles. F is computed the
-// same way, bit for bit, from both sides (H is symmetric to the bit: 2a·b
-// and 2b·a round alike), so what one cell loses its neighbour gains;
-// outflow is subtracted before inflow is added, so a cell never goes
-// negative. Densities, the edges' H and the dynamic coefficients are worked
-// out once each, before the fluxes that use them.
+// same way, bit for bit, from both sides, so what one cell loses its
+// neighbour gains; outflow is subtracted before inflow is added, so a cell
+// never goes negative.
 void Automaton::energy_pass(StepStats&) {
-  edge_terms();
-  if (p_.dynamic) dynamic_coefficients();
-  fluxes();
-}
-
-// The densities of the processed chart cells and H across their east and
-// south edges where both cells exchange energy.
-void Automaton::edge_terms() {
-  const Lattice& L = L_;
-  const int W = L.W, H = L.H;
-  const std::size_t cells = L.cells();
-  for_processed_cells([&](int i, int j, std::size_t c) {
-    if (!L.chart[c]) return;
-    const double a = L.area[c];
-    for (int k = 0; k < L.channels; ++k) rho_[std::size_t(k) * cells + c] = L.energy[std::size_t(k) * cells + c] / a;
-    if (i + 1 < W && exchanges(i + 1, j)) h_east_[c] = harmonic(a, L.area[c + 1]);
-    if (j + 1 < H && exchanges(i, j + 1)) h_south_[c] = harmonic(a, L.area[c + std::size_t(W)]);
-  });
-}
-
-// q_c = a_c / Σ_d H(a_c, a_d) over all, the across and the down neighbours.
-void Automaton::dynamic_coefficients() {
-  const Lattice& L = L_;
-  const int W = L.W, H = L.H;
-  for_processed_cells([&](int i, int j, std::size_t c) {
-    if (!L.chart[c]) return;
-    const double a = L.area[c];
-    double sh = 0, sv = 0;
-    if (i > 0 && exchanges(i - 1, j)) sh += h_east_[c - 1];
-    if (i + 1 < W && exchanges(i + 1, j)) sh += h_east_[c];
-    if (j > 0 && exchanges(i, j - 1)) sv += h_south_[c - std::size_t(W)];
-    if (j + 1 < H && exchanges(i, j + 1)) sv += h_south_[c];
-    q_[3 * c + 0] = sh + sv > 0 ? a / (sh + sv) : 0.0;
-    q_[3 * c + 1] = sh > 0 ? a / sh : 0.0;
-    q_[3 * c + 2] = sv > 0 ? a / sv : 0.0;
-  });
-}
-
-void Automaton::fluxes() {
-  const Lattice& L = L_;
+  Lattice& L = L_;
   const int W = L.W, H = L.H;
   const std::size_t cells = L.cells();
   const int C = L.channels;
+  auto exchanges = [&](int i, int j) { return L.chart[L.cell(i, j)] && (all_ || cell_processed(i, j)); };
+  if (p_.dynamic) {
+    tbb::parallel_for(std::size_t(0), processed_.size(), [&](std::size_t t) {
+      if (!processed_[t]) return;
+      const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
+      for (int j = tj * tile_; j < std::min(H, (tj + 1) * tile_); ++j)
+        for (int i = ti * tile_; i < std::min(W, (ti + 1) * tile_); ++i) {
+          const std::size_t c = L.cell(i, j);
+          if (!L.chart[c]) continue;
+          const double a = L.area[c];
+          double sh = 0, sv = 0;
+          if (i > 0 && exchanges(i - 1, j)) sh += harmonic(a, L.area[c - 1]);
+          if (i + 1 < W && exchanges(i + 1, j)) sh += harmonic(a, L.area[c + 1]);
+          if (j > 0 && exchanges(i, j - 1)) sv += harmonic(a, L.area[c - std::size_t(W)]);
+          if (j + 1 < H && exchanges(i, j + 1)) sv += harmonic(a, L.area[c + std::size_t(W)]);
+          q_[3 * c + 0] = sh + sv > 0 ? a / (sh + sv) : 0.0;
+          q_[3 * c + 1] = sh > 0 ? a / sh : 0.0;
+          q_[3 * c + 2] = sv > 0 ? a / sv : 0.0;
+        }
+    });
+  }
   tbb::parallel_for(std::size_t(0), processed_.size(), [&](std::size_t t) {
     if (!processed_[t]) return;
     const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
@@ -291,32 +254,32 @@ void Automaton::fluxes() {
       for (int i = ti * tile_; i < std::min(W, (ti + 1) * tile_); ++i) {
         const std::size_t c = L.cell(i, j);
         if (!L.chart[c]) continue;
-        // Neighbours in order W, E, N, S, with H across the edge; axis 1 = across, 2 = down.
+        const double a = L.area[c];
+        // Neighbours in order W, E, N, S; axis 1 = across, 2 = down.
         std::size_t nb[4];
-        double mean[4];
         int axis[4], count = 0;
-        if (i > 0 && exchanges(i - 1, j)) nb[count] = c - 1, mean[count] = h_east_[c - 1], axis[count++] = 1;
-        if (i + 1 < W && exchanges(i + 1, j)) nb[count] = c + 1, mean[count] = h_east_[c], axis[count++] = 1;
-        if (j > 0 && exchanges(i, j - 1))
-          nb[count] = c - std::size_t(W), mean[count] = h_south_[c - std::size_t(W)], axis[count++] = 2;
-        if (j + 1 < H && exchanges(i, j + 1)) nb[count] = c + std::size_t(W), mean[count] = h_south_[c], axis[count++] = 2;
+        if (i > 0 && exchanges(i - 1, j)) nb[count] = c - 1, axis[count++] = 1;
+        if (i + 1 < W && exchanges(i + 1, j)) nb[count] = c + 1, axis[count++] = 1;
+        if (j > 0 && exchanges(i, j - 1)) nb[count] = c - std::size_t(W), axis[count++] = 2;
+        if (j + 1 < H && exchanges(i, j + 1)) nb[count] = c + std::size_t(W), axis[count++] = 2;
         for (int k = 0; k < C; ++k) {
           // Directional channels N, S move down the columns, E, W across the rows.
           const int own_axis = C == 1 ? 0 : (k == 0 || k == 2 ? 2 : 1);
-          const double* rho = &rho_[std::size_t(k) * cells];
+          const double* e = &L.energy[std::size_t(k) * cells];
+          const double rho = e[c] / a;
           double out = 0.0, in = 0.0;
           for (int m = 0; m < count; ++m) {
             if (own_axis && axis[m] != own_axis) continue;
             const std::size_t d = nb[m];
+            const double rd = e[d] / L.area[d];
             const double coefficient =
                 p_.dynamic ? kDynamicTheta * std::min(q_[3 * c + std::size_t(own_axis)], q_[3 * d + std::size_t(own_axis)])
                            : p_.transfer;
-            const double flux = coefficient * mean[m] * (rho[c] - rho[d]);
+            const double flux = coefficient * harmonic(a, L.area[d]) * (rho - rd);
             if (flux > 0) out += flux; else in -= flux;
-            diff = std::max(diff, std::abs(rho[c] - rho[d]));
+            diff = std::max(diff, std::abs(rho - rd));
           }
-          const std::size_t e = std::size_t(k) * cells + c;
-          ne_[e] = (L.energy[e] - out) + in;
+          ne_[std::size_t(k) * cells + c] = (e[c] - out) + in;
         }
       }
     tile_diff_[t] = diff;

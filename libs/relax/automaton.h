@@ -55,12 +55,6 @@ class Automaton {
 
  private:
   void energy_pass(StepStats& stats);
-  void edge_terms();
-  void dynamic_coefficients();
-  void fluxes();
-  template <class F>
-  void for_processed_cells(F&& f) const;
-  bool exchanges(int i, int j) const;
   void node_pass(StepStats& stats);
   void cell_pass(StepStats& stats);
   bool node_processed(int i, int j) const;
@@ -79,8 +73,6 @@ class Automaton {
   std::vector<std::uint8_t> active_, processed_, touched_;
   std::vector<double> tile_diff_, tile_move_;
   std::vector<double> nx_, ny_, ne_, q_, na_, ns_;
-  std::vector<double> rho_;               ///< density per channel and cell
-  std::vector<double> h_east_, h_south_;  ///< H(a_c, a_d) across the cell's east and south edges
   std::vector<double> node_move_;
   std::vector<std::vector<std::size_t>> failed_;
   std::vector<std::size_t> reverted_nodes_;
