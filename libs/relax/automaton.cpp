@@ -105,7 +105,8 @@ void Automaton::displace(const std::vector<double>& dx, const std::vector<double
   const int W = L.W, H = L.H;
   place_all(dx, dy, 1.0);
   std::vector<std::size_t> failing = failing_placed_cells();
-  std::vector<std::uint8_t> halvings(L.nodes(), 0);
+  std::vector<std::uint8_t>& halvings = halvings_;
+  halvings.assign(L.nodes(), 0);
   while (!failing.empty()) {
     std::vector<std::size_t> nodes;
     for (const std::size_t c : failing) {

@@ -76,6 +76,7 @@ class Automaton {
   std::vector<double> node_move_;
   std::vector<std::vector<std::size_t>> failed_;
   std::vector<std::size_t> reverted_nodes_;
+  std::vector<std::uint8_t> halvings_;  // displace: per node, how often its step was halved
   double processed_fraction_ = 1.0;
   bool all_ = true;     // the current step processes every tile
   bool stale_ = false;  // the second buffers hold the previous state, not the current one

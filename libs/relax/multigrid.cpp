@@ -98,17 +98,23 @@ void smooth(const Lattice& L, const std::uint8_t* hold, const std::vector<double
   }
 }
 
-// o = A e on the coordinates `hold` leaves free (0 on the others).
-void apply_springs(const Lattice& L, const std::uint8_t* hold, const std::vector<double>& ex,
+// o = A e in row j on the coordinates `hold` leaves free (0 on the others).
+void apply_springs(const Lattice& L, int j, const std::uint8_t* hold, const std::vector<double>& ex,
                    const std::vector<double>& ey, std::vector<double>& ox, std::vector<double>& oy) {
   auto product = [](const std::vector<double>& e, std::vector<double>& o) {
     return [&](std::size_t n, double sw, double s) { o[n] = sw * e[n] - s; };
   };
-  for_rows(L, [&](int j) {
-    row_node_sums(L, j, ex, product(ex, ox));
-    row_node_sums(L, j, ey, product(ey, oy));
-    zero_held(L, j, hold, ox, oy);
-  });
+  row_node_sums(L, j, ex, product(ex, ox));
+  row_node_sums(L, j, ey, product(ey, oy));
+  zero_held(L, j, hold, ox, oy);
+}
+
+// Σ a·b over both coordinates of row j, in node order.
+double row_dot(const Lattice& L, int j, const std::vector<double>& ax, const std::vector<double>& ay,
+               const std::vector<double>& bx, const std::vector<double>& by) {
+  double sum = 0;
+  for (std::size_t n = L.node(0, j); n <= L.node(L.W, j); ++n) sum += ax[n] * bx[n] + ay[n] * by[n];
+  return sum;
 }
 
 // o = r − A e on the coordinates `hold` leaves free (0 on the others,
@@ -184,8 +190,8 @@ void restrict_to_coarse(const Lattice& L, const Lattice& C, const Transfer& T, c
 }  // namespace
 
 void spring_residual(const Lattice& L, std::vector<double>& rx, std::vector<double>& ry) {
-  rx.assign(L.nodes(), 0.0);
-  ry.assign(L.nodes(), 0.0);
+  rx.resize(L.nodes());  // every node is written below
+  ry.resize(L.nodes());
   const int W = L.W, H = L.H;
   for_rows(L, [&](int j) {
     for (int i = 0; i <= W; ++i) {
@@ -269,60 +275,63 @@ void HeldSolver::vcycle(std::size_t k) {
 double HeldSolver::dot(const std::vector<double>& ax, const std::vector<double>& ay, const std::vector<double>& bx,
                        const std::vector<double>& by) {
   const Lattice& L = levels_[level_];
-  for_rows(L, [&](int j) {
-    double sum = 0;
-    for (int i = 0; i <= L.W; ++i) {
-      const std::size_t n = L.node(i, j);
-      sum += ax[n] * bx[n] + ay[n] * by[n];
-    }
-    rows_[std::size_t(j)] = sum;
-  });
+  for_rows(L, [&](int j) { rows_[std::size_t(j)] = row_dot(L, j, ax, ay, bx, by); });
+  return sum_of_rows();
+}
+
+double HeldSolver::sum_of_rows() const {
   double sum = 0;
   for (const double r : rows_) sum += r;
   return sum;
 }
 
+// The loops over the nodes that feed a dot product compute it row by row
+// as they go (the same sums as dot()), which saves a pass over the vectors.
 void HeldSolver::solve(const std::vector<std::uint8_t>& held, int iterations, std::vector<double>& dx,
                        std::vector<double>& dy) {
   const Lattice& L = levels_[level_];
-  for (std::size_t n = 0; n < hold_.size(); ++n) hold_[n] = std::uint8_t(L.kind[n] | (held[n] ? kHeld : 0));
   // Conjugate gradients on A d = r over the free coordinates, from d = 0;
   // the residual lives in the top level's r buffer, the V-cycle's input.
   Buffers& top = buffers_.front();
   std::vector<double>&rx = top.rx, &ry = top.ry;
   spring_residual(L, rx, ry);
-  for (std::size_t n = 0; n < hold_.size(); ++n) {
-    if (hold_[n] & kHoldX) rx[n] = 0.0;
-    if (hold_[n] & kHoldY) ry[n] = 0.0;
-  }
-  dx.assign(L.nodes(), 0.0);
-  dy.assign(L.nodes(), 0.0);
-  const double r0 = dot(rx, ry, rx, ry);
+  dx.resize(L.nodes());
+  dy.resize(L.nodes());
+  for_rows(L, [&](int j) {
+    for (std::size_t n = L.node(0, j); n <= L.node(L.W, j); ++n) {
+      hold_[n] = std::uint8_t(L.kind[n] | (held[n] ? kHeld : 0));
+      dx[n] = 0.0, dy[n] = 0.0;
+    }
+    zero_held(L, j, hold_.data(), rx, ry);
+    rows_[std::size_t(j)] = row_dot(L, j, rx, ry, rx, ry);
+  });
+  const double r0 = sum_of_rows();
   vcycle(level_);
   px_ = top.ex, py_ = top.ey;
   double rz = dot(rx, ry, top.ex, top.ey);
   for (int it = 0; it < iterations && rz > 0; ++it) {
-    apply_springs(L, hold_.data(), px_, py_, qx_, qy_);
-    const double pq = dot(px_, py_, qx_, qy_);
+    for_rows(L, [&](int j) {
+      apply_springs(L, j, hold_.data(), px_, py_, qx_, qy_);
+      rows_[std::size_t(j)] = row_dot(L, j, px_, py_, qx_, qy_);
+    });
+    const double pq = sum_of_rows();
     if (!(pq > 0)) break;
     const double alpha = rz / pq;
     for_rows(L, [&](int j) {
-      for (int i = 0; i <= L.W; ++i) {
-        const std::size_t n = L.node(i, j);
+      for (std::size_t n = L.node(0, j); n <= L.node(L.W, j); ++n) {
         dx[n] += alpha * px_[n], dy[n] += alpha * py_[n];
         rx[n] -= alpha * qx_[n], ry[n] -= alpha * qy_[n];
       }
+      rows_[std::size_t(j)] = row_dot(L, j, rx, ry, rx, ry);
     });
-    if (it + 1 == iterations || dot(rx, ry, rx, ry) < kHeldTolerance * kHeldTolerance * r0) break;
+    if (it + 1 == iterations || sum_of_rows() < kHeldTolerance * kHeldTolerance * r0) break;
     vcycle(level_);
     const double rz_next = dot(rx, ry, top.ex, top.ey);
     const double beta = rz_next / rz;
     rz = rz_next;
     for_rows(L, [&](int j) {
-      for (int i = 0; i <= L.W; ++i) {
-        const std::size_t n = L.node(i, j);
+      for (std::size_t n = L.node(0, j); n <= L.node(L.W, j); ++n)
         px_[n] = top.ex[n] + beta * px_[n], py_[n] = top.ey[n] + beta * py_[n];
-      }
     });
   }
 }

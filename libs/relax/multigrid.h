@@ -51,6 +51,7 @@ class HeldSolver {
     std::vector<double> rx, ry, ex, ey, tx, ty, ox, oy;
   };
   void vcycle(std::size_t k);
+  double sum_of_rows() const;  ///< Σ rows_, in row order
   double dot(const std::vector<double>& ax, const std::vector<double>& ay, const std::vector<double>& bx,
              const std::vector<double>& by);
 

@@ -48,6 +48,10 @@ struct Runner {
   const RelaxOptions& o;
   double reference = 1.0;  // density shown white in frames
   int steps = 0;
+  // The held correction's buffers, kept from call to call: fresh ones cost
+  // page faults every time.
+  std::vector<std::uint8_t> held{};
+  std::vector<double> dx{}, dy{};
 
   // A coarse level only gives the next finer one its start, so it settles to
   // the same fraction of its own cell size as the finest level does of a texel.
@@ -76,9 +80,8 @@ struct Runner {
   // step put back held where they are, applied node by node as far as the
   // cells allow (Automaton::displace).
   void correct(const std::vector<Lattice>& levels, std::size_t l, Automaton& automaton, detail::HeldSolver& solver) {
-    std::vector<std::uint8_t> held(levels[l].nodes(), 0);
+    held.assign(levels[l].nodes(), 0);
     for (const std::size_t n : automaton.reverted_nodes()) held[n] = 1;
-    std::vector<double> dx, dy;
     solver.solve(held, kHeldIterations, dx, dy);
     automaton.displace(dx, dy);
   }
