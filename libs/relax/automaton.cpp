@@ -355,8 +355,8 @@ void Automaton::cell_pass(StepStats& stats) {
   std::vector<std::vector<std::size_t>>& failed = failed_;
   failed.resize(processed_.size());
   for (auto& f : failed) f.clear();
-  std::vector<double>& na = na_;
-  std::vector<double>& ns = ns_;
+  Field& na = na_;
+  Field& ns = ns_;
   tbb::parallel_for(std::size_t(0), touched_.size(), [&](std::size_t t) {
     if (!touched_[t]) return;
     const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));

@@ -72,8 +72,8 @@ class Automaton {
   int tile_, tw_, th_;
   std::vector<std::uint8_t> active_, processed_, touched_;
   std::vector<double> tile_diff_, tile_move_;
-  std::vector<double> nx_, ny_, ne_, q_, na_, ns_;
-  std::vector<double> node_move_;
+  Field nx_, ny_, ne_, q_, na_, ns_;
+  Field node_move_;
   std::vector<std::vector<std::size_t>> failed_;
   std::vector<std::size_t> reverted_nodes_;
   std::vector<std::uint8_t> halvings_;  // displace: per node, how often its step was halved

@@ -88,7 +88,7 @@ Lattice fine_lattice(const Gradient& g, const RelaxOptions& o) {
   const std::size_t cells = L.cells();
   allocate_cells(L, 1.0);
 
-  std::vector<double> mass_h(cells), mass_v(cells);
+  Field mass_h = unwritten_texels<double>(cells), mass_v = unwritten_texels<double>(cells);
   tbb::parallel_for(0, L.H, [&](int j) {
     for (int i = 0; i < L.W; ++i) {
       // Ring cells copy the springs of the border cell beside them and stay
@@ -114,8 +114,8 @@ Lattice fine_lattice(const Gradient& g, const RelaxOptions& o) {
   // Rest extents are the masses normalised to a mean of one texel over the
   // compliant cells, so that they fill the domain; rigid cells rest at one
   // texel with `rigidity` times the stiffness of a flat cell.
-  auto normalise = [&](const std::vector<double>& mass, const std::vector<std::uint8_t>& rigid,
-                       std::vector<double>& rest, std::vector<double>& comp) {
+  auto normalise = [&](const Field& mass, const std::vector<std::uint8_t>& rigid, Field& rest,
+                       Field& comp) {
     double sum = 0.0;
     std::size_t count = 0;
     for (std::size_t c = 0; c < cells; ++c)
@@ -166,7 +166,7 @@ void derive_edges(Lattice& L) {
   L.ev_w.assign(L.ev_rest.size(), 1.0);
   // An edge takes the springs of the cells beside it; a rigid cell's spring
   // wins, so that a gutter keeps its extent on both of its edges.
-  auto combine = [](int count, const std::size_t* c, const std::vector<double>& rest, const std::vector<double>& comp,
+  auto combine = [](int count, const std::size_t* c, const Field& rest, const Field& comp,
                     const std::vector<std::uint8_t>& rigid, double& r, double& w) {
     double rs = 0, cs = 0;
     int n = 0;

@@ -7,9 +7,15 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/texels.h"
 #include "relax/relax.h"
 
 namespace lm::relax::detail {
+
+/// A double per node or per cell. Lattice-sized buffers live on huge pages:
+/// at 2048² a run holds ~1.5 GB of them, and first touching that many 4 KiB
+/// pages costs seconds of kernel time on this suite's machines (core/texels.h).
+using Field = Texels<double>;
 
 /// Which coordinates of a node are held.
 enum NodeKind : std::uint8_t { kFree = 0, kHoldX = 1, kHoldY = 2, kHeld = 3 };
@@ -21,20 +27,20 @@ struct Lattice {
   double nominal_area = 1; ///< area of a cell at rest, texels
   bool clamp_border = false;  ///< Boundary::Same: border nodes move freely, clamped to the domain
 
-  std::vector<double> x, y;            ///< node positions, (W+1)(H+1)
+  Field x, y;            ///< node positions, (W+1)(H+1)
   std::vector<std::uint8_t> kind;      ///< NodeKind per node
-  std::vector<double> energy;          ///< channels × cells, channel-major
+  Field energy;          ///< channels × cells, channel-major
   std::vector<std::uint8_t> chart;     ///< cell exchanges energy
-  std::vector<double> area;            ///< cell area, texels (kept in step with x, y)
-  std::vector<double> safe;            ///< smallest corner-triangle altitude of the cell, texels
+  Field area;            ///< cell area, texels (kept in step with x, y)
+  Field safe;            ///< smallest corner-triangle altitude of the cell, texels
 
   /// Springs set at start: rest extent and compliance of each cell across
   /// (h) and down (v); rigid cells are gutter whose extent is kept.
-  std::vector<double> rest_h, comp_h, rest_v, comp_v;
+  Field rest_h, comp_h, rest_v, comp_v;
   std::vector<std::uint8_t> rigid_h, rigid_v;
   /// Per-edge springs derived from the cells: horizontal edges W×(H+1)
   /// (edge (i, j) joins nodes (i, j), (i+1, j)), vertical edges (W+1)×H.
-  std::vector<double> eh_rest, eh_w, ev_rest, ev_w;
+  Field eh_rest, eh_w, ev_rest, ev_w;
 
   std::size_t cells() const { return std::size_t(W) * std::size_t(H); }
   std::size_t nodes() const { return std::size_t(W + 1) * std::size_t(H + 1); }

@@ -43,7 +43,7 @@ void node_sums(const Lattice& L, int i, int j, F&& add) {
 // vectorize the row; one coordinate at a time keeps the loop within the
 // compiler's alias checks.
 template <class F>
-void row_node_sums(const Lattice& L, int j, const std::vector<double>& e, F&& visit) {
+void row_node_sums(const Lattice& L, int j, const Field& e, F&& visit) {
   const int W = L.W, H = L.H;
   auto bordered = [&](int i) {
     double sw = 0, s = 0;
@@ -70,7 +70,7 @@ void row_node_sums(const Lattice& L, int j, const std::vector<double>& e, F&& vi
 }
 
 // The coordinates `hold` marks set to 0 in row j of (x, y).
-void zero_held(const Lattice& L, int j, const std::uint8_t* hold, std::vector<double>& x, std::vector<double>& y) {
+void zero_held(const Lattice& L, int j, const std::uint8_t* hold, Field& x, Field& y) {
   for (std::size_t n = L.node(0, j); n <= L.node(L.W, j); ++n) {
     if (hold[n] & kHoldX) x[n] = 0.0;
     if (hold[n] & kHoldY) y[n] = 0.0;
@@ -81,10 +81,10 @@ void zero_held(const Lattice& L, int j, const std::uint8_t* hold, std::vector<do
 // `hold` marks kept at 0; `t` is scratch of the same size. The held
 // coordinates are cleared after each row, which leaves the row's loops
 // free of tests.
-void smooth(const Lattice& L, const std::uint8_t* hold, const std::vector<double>& rx, const std::vector<double>& ry,
-            std::vector<double>& ex, std::vector<double>& ey, std::vector<double>& tx, std::vector<double>& ty,
+void smooth(const Lattice& L, const std::uint8_t* hold, const Field& rx, const Field& ry,
+            Field& ex, Field& ey, Field& tx, Field& ty,
             int sweeps) {
-  auto jacobi = [](const std::vector<double>& r, const std::vector<double>& e, std::vector<double>& t) {
+  auto jacobi = [](const Field& r, const Field& e, Field& t) {
     return [&](std::size_t n, double sw, double s) { t[n] = e[n] + kOmega * ((r[n] + s) / sw - e[n]); };
   };
   for (int s = 0; s < sweeps; ++s) {
@@ -99,9 +99,9 @@ void smooth(const Lattice& L, const std::uint8_t* hold, const std::vector<double
 }
 
 // o = A e in row j on the coordinates `hold` leaves free (0 on the others).
-void apply_springs(const Lattice& L, int j, const std::uint8_t* hold, const std::vector<double>& ex,
-                   const std::vector<double>& ey, std::vector<double>& ox, std::vector<double>& oy) {
-  auto product = [](const std::vector<double>& e, std::vector<double>& o) {
+void apply_springs(const Lattice& L, int j, const std::uint8_t* hold, const Field& ex,
+                   const Field& ey, Field& ox, Field& oy) {
+  auto product = [](const Field& e, Field& o) {
     return [&](std::size_t n, double sw, double s) { o[n] = sw * e[n] - s; };
   };
   row_node_sums(L, j, ex, product(ex, ox));
@@ -110,8 +110,8 @@ void apply_springs(const Lattice& L, int j, const std::uint8_t* hold, const std:
 }
 
 // Σ a·b over both coordinates of row j, in node order.
-double row_dot(const Lattice& L, int j, const std::vector<double>& ax, const std::vector<double>& ay,
-               const std::vector<double>& bx, const std::vector<double>& by) {
+double row_dot(const Lattice& L, int j, const Field& ax, const Field& ay,
+               const Field& bx, const Field& by) {
   double sum = 0;
   for (std::size_t n = L.node(0, j); n <= L.node(L.W, j); ++n) sum += ax[n] * bx[n] + ay[n] * by[n];
   return sum;
@@ -119,10 +119,10 @@ double row_dot(const Lattice& L, int j, const std::vector<double>& ax, const std
 
 // o = r − A e on the coordinates `hold` leaves free (0 on the others,
 // where r is 0 too).
-void spring_defect(const Lattice& L, const std::uint8_t* hold, const std::vector<double>& rx,
-                   const std::vector<double>& ry, const std::vector<double>& ex, const std::vector<double>& ey,
-                   std::vector<double>& ox, std::vector<double>& oy) {
-  auto defect = [](const std::vector<double>& r, const std::vector<double>& e, std::vector<double>& o) {
+void spring_defect(const Lattice& L, const std::uint8_t* hold, const Field& rx,
+                   const Field& ry, const Field& ex, const Field& ey,
+                   Field& ox, Field& oy) {
+  auto defect = [](const Field& r, const Field& e, Field& o) {
     return [&](std::size_t n, double sw, double s) { o[n] = r[n] - (sw * e[n] - s); };
   };
   for_rows(L, [&](int j) {
@@ -163,8 +163,8 @@ void for_each_weight(const Transfer& T, const Lattice& c, int i, int j, F&& f_of
 // prolongation's weights (its transpose), zero where a coarse node is held.
 // Coarse rows in parallel, each gathering its fine rows in order, so that
 // every coarse node adds its terms in fine node order whatever the threads.
-void restrict_to_coarse(const Lattice& L, const Lattice& C, const Transfer& T, const std::vector<double>& x,
-                        const std::vector<double>& y, std::vector<double>& cx, std::vector<double>& cy) {
+void restrict_to_coarse(const Lattice& L, const Lattice& C, const Transfer& T, const Field& x,
+                        const Field& y, Field& cx, Field& cy) {
   for_rows(C, [&](int J) {
     const std::size_t row = C.node(0, J);
     std::fill(&cx[row], &cx[row] + std::size_t(C.W + 1), 0.0);
@@ -189,7 +189,8 @@ void restrict_to_coarse(const Lattice& L, const Lattice& C, const Transfer& T, c
 
 }  // namespace
 
-void spring_residual(const Lattice& L, std::vector<double>& rx, std::vector<double>& ry) {
+template <class Vector>
+void spring_residual(const Lattice& L, Vector& rx, Vector& ry) {
   rx.resize(L.nodes());  // every node is written below
   ry.resize(L.nodes());
   const int W = L.W, H = L.H;
@@ -225,16 +226,20 @@ void spring_residual(const Lattice& L, std::vector<double>& rx, std::vector<doub
   });
 }
 
+template void spring_residual(const Lattice&, std::vector<double>&, std::vector<double>&);
+template void spring_residual(const Lattice&, Field&, Field&);
+
 HeldSolver::HeldSolver(const std::vector<Lattice>& levels, std::size_t level)
     : levels_(levels), level_(level), hold_(levels[level].nodes()) {
   for (std::size_t k = level; k < levels.size(); ++k) {
     Buffers b;
-    for (std::vector<double>* v : {&b.rx, &b.ry, &b.ex, &b.ey, &b.tx, &b.ty, &b.ox, &b.oy}) v->assign(levels[k].nodes(), 0.0);
+    // Left unwritten: every pass writes its buffers before reading them.
+    for (Field* v : {&b.rx, &b.ry, &b.ex, &b.ey, &b.tx, &b.ty, &b.ox, &b.oy}) v->resize(levels[k].nodes());
     buffers_.push_back(std::move(b));
     if (k + 1 < levels.size())
       transfers_.push_back({AxisMap(levels[k].W, levels[k + 1].W), AxisMap(levels[k].H, levels[k + 1].H)});
   }
-  for (std::vector<double>* v : {&px_, &py_, &qx_, &qy_}) v->assign(levels[level].nodes(), 0.0);
+  for (Field* v : {&px_, &py_, &qx_, &qy_}) v->resize(levels[level].nodes());
   rows_.resize(std::size_t(levels[level].H + 1));
 }
 
@@ -272,8 +277,8 @@ void HeldSolver::vcycle(std::size_t k) {
 
 // Σ a·b over both coordinates, summed per row and then in row order, so
 // that the result does not depend on the thread count.
-double HeldSolver::dot(const std::vector<double>& ax, const std::vector<double>& ay, const std::vector<double>& bx,
-                       const std::vector<double>& by) {
+double HeldSolver::dot(const Field& ax, const Field& ay, const Field& bx,
+                       const Field& by) {
   const Lattice& L = levels_[level_];
   for_rows(L, [&](int j) { rows_[std::size_t(j)] = row_dot(L, j, ax, ay, bx, by); });
   return sum_of_rows();
@@ -293,7 +298,7 @@ void HeldSolver::solve(const std::vector<std::uint8_t>& held, int iterations, st
   // Conjugate gradients on A d = r over the free coordinates, from d = 0;
   // the residual lives in the top level's r buffer, the V-cycle's input.
   Buffers& top = buffers_.front();
-  std::vector<double>&rx = top.rx, &ry = top.ry;
+  Field&rx = top.rx, &ry = top.ry;
   spring_residual(L, rx, ry);
   dx.resize(L.nodes());
   dy.resize(L.nodes());

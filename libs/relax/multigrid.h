@@ -20,7 +20,9 @@ namespace lm::relax::detail {
 
 /// r = b − A x per node and coordinate (0 on held coordinates), i.e. the
 /// sum of the spring forces on the node.
-void spring_residual(const Lattice& L, std::vector<double>& rx, std::vector<double>& ry);
+/// (Vector: std::vector<double> or Field.)
+template <class Vector>
+void spring_residual(const Lattice& L, Vector& rx, Vector& ry);
 
 /// Where the fine nodes 0..fine_n of one axis sit in the coarse cells:
 /// node i in cell cell[i] at parameter t[i] (bilinear prolongation).
@@ -48,19 +50,19 @@ class HeldSolver {
 
  private:
   struct Buffers {
-    std::vector<double> rx, ry, ex, ey, tx, ty, ox, oy;
+    Field rx, ry, ex, ey, tx, ty, ox, oy;
   };
   void vcycle(std::size_t k);
   double sum_of_rows() const;  ///< Σ rows_, in row order
-  double dot(const std::vector<double>& ax, const std::vector<double>& ay, const std::vector<double>& bx,
-             const std::vector<double>& by);
+  double dot(const Field& ax, const Field& ay, const Field& bx, const Field& by);
 
   const std::vector<Lattice>& levels_;
   std::size_t level_;
   std::vector<std::uint8_t> hold_;  ///< per node of levels_[level_]: kHoldX / kHoldY bits
   std::vector<Buffers> buffers_;    ///< per level from level_ down
   std::vector<Transfer> transfers_; ///< from each level of buffers_ to the next coarser
-  std::vector<double> px_, py_, qx_, qy_, rows_;
+  Field px_, py_, qx_, qy_;
+  std::vector<double> rows_;
 };
 
 }  // namespace lm::relax::detail

@@ -25,7 +25,7 @@ struct Shape {
 
 /// Nodes of cell (i, j) in order (i, j), (i+1, j), (i+1, j+1), (i, j+1):
 /// counter-clockwise in (u, v) axes, so a valid cell has positive crosses.
-inline Shape cell_shape(const Lattice& L, const std::vector<double>& xs, const std::vector<double>& ys, int i, int j) {
+inline Shape cell_shape(const Lattice& L, const Field& xs, const Field& ys, int i, int j) {
   const std::size_t n[4] = {L.node(i, j), L.node(i + 1, j), L.node(i + 1, j + 1), L.node(i, j + 1)};
   double px[4], py[4];
   for (int k = 0; k < 4; ++k) px[k] = xs[n[k]], py[k] = ys[n[k]];
