@@ -98,6 +98,21 @@ void smooth(const Lattice& L, const std::uint8_t* hold, const Field& rx, const F
   }
 }
 
+// smooth()'s first sweep from e = 0, without clearing or reading e: from a
+// zeroed e its sums Σ w·e are +0 and its update is the one below (the same
+// bits). The row walk runs over r only for its Σ w.
+void first_sweep(const Lattice& L, const std::uint8_t* hold, const Field& rx, const Field& ry, Field& ex,
+                 Field& ey) {
+  auto jacobi = [](const Field& r, Field& e) {
+    return [&](std::size_t n, double sw, double) { e[n] = 0.0 + kOmega * ((r[n] + 0.0) / sw - 0.0); };
+  };
+  for_rows(L, [&](int j) {
+    row_node_sums(L, j, rx, jacobi(rx, ex));
+    row_node_sums(L, j, ry, jacobi(ry, ey));
+    zero_held(L, j, hold, ex, ey);
+  });
+}
+
 // o = A e in row j on the coordinates `hold` leaves free (0 on the others).
 void apply_springs(const Lattice& L, int j, const std::uint8_t* hold, const Field& ex,
                    const Field& ey, Field& ox, Field& oy) {
@@ -147,16 +162,24 @@ AxisMap::AxisMap(int fine_n, int coarse_cells) : cell(std::size_t(fine_n + 1)), 
 
 namespace {
 
-// f_of(m, w) for the four coarse nodes m whose bilinear weights w give
+// Both transfers sum w·value terms into sums begun at +0. A zero weight
+// adds ±0, which leaves such a sum as it is (in round-to-nearest it is +0
+// or nonzero, never −0), so the terms of zero weight, 3 in 4 on a fine
+// node that lies on a coarse one, are skipped: the same bits, less work.
+
+// f_of(m, w) for the coarse nodes m whose nonzero bilinear weights w give
 // fine node (i, j).
 template <class F>
 void for_each_weight(const Transfer& T, const Lattice& c, int i, int j, F&& f_of) {
   const int I = T.across.cell[std::size_t(i)], J = T.down.cell[std::size_t(j)];
   const double tx = T.across.t[std::size_t(i)], ty = T.down.t[std::size_t(j)];
-  f_of(c.node(I, J), (1 - tx) * (1 - ty));
-  f_of(c.node(I + 1, J), tx * (1 - ty));
-  f_of(c.node(I, J + 1), (1 - tx) * ty);
-  f_of(c.node(I + 1, J + 1), tx * ty);
+  auto term = [&](std::size_t m, double w) {
+    if (w != 0.0) f_of(m, w);
+  };
+  term(c.node(I, J), (1 - tx) * (1 - ty));
+  term(c.node(I + 1, J), tx * (1 - ty));
+  term(c.node(I, J + 1), (1 - tx) * ty);
+  term(c.node(I + 1, J + 1), tx * ty);
 }
 
 // Restriction: a fine node field summed onto the coarse nodes with the
@@ -173,11 +196,12 @@ void restrict_to_coarse(const Lattice& L, const Lattice& C, const Transfer& T, c
       const int below = T.down.cell[std::size_t(j)];  // fine row j lies in coarse cell row `below`
       if (below != J && below + 1 != J) continue;
       const double ty = T.down.t[std::size_t(j)], wy = below == J ? 1 - ty : ty;
+      if (wy == 0.0) continue;
       for (int i = 0; i <= L.W; ++i) {
         const std::size_t n = L.node(i, j), m = row + std::size_t(T.across.cell[std::size_t(i)]);
         const double tx = T.across.t[std::size_t(i)], w0 = (1 - tx) * wy, w1 = tx * wy;
-        cx[m] += w0 * x[n], cy[m] += w0 * y[n];
-        cx[m + 1] += w1 * x[n], cy[m + 1] += w1 * y[n];
+        if (w0 != 0.0) cx[m] += w0 * x[n], cy[m] += w0 * y[n];
+        if (w1 != 0.0) cx[m + 1] += w1 * x[n], cy[m + 1] += w1 * y[n];
       }
     }
     for (std::size_t m = row; m <= row + std::size_t(C.W); ++m) {
@@ -250,13 +274,12 @@ void HeldSolver::vcycle(std::size_t k) {
   const Lattice& L = levels_[k];
   Buffers& b = buffers_[k - level_];
   const std::uint8_t* hold = k == level_ ? hold_.data() : L.kind.data();
-  std::fill(b.ex.begin(), b.ex.end(), 0.0);
-  std::fill(b.ey.begin(), b.ey.end(), 0.0);
+  first_sweep(L, hold, b.rx, b.ry, b.ex, b.ey);
   if (k + 1 == levels_.size()) {
-    smooth(L, hold, b.rx, b.ry, b.ex, b.ey, b.tx, b.ty, kCoarsestSweeps);
+    smooth(L, hold, b.rx, b.ry, b.ex, b.ey, b.tx, b.ty, kCoarsestSweeps - 1);
     return;
   }
-  smooth(L, hold, b.rx, b.ry, b.ex, b.ey, b.tx, b.ty, kSmooth);
+  smooth(L, hold, b.rx, b.ry, b.ex, b.ey, b.tx, b.ty, kSmooth - 1);
   spring_defect(L, hold, b.rx, b.ry, b.ex, b.ey, b.ox, b.oy);
   const Lattice& C = levels_[k + 1];
   Buffers& cb = buffers_[k + 1 - level_];
