@@ -81,9 +81,8 @@ void zero_held(const Lattice& L, int j, const std::uint8_t* hold, Field& x, Fiel
 // `hold` marks kept at 0; `t` is scratch of the same size. The held
 // coordinates are cleared after each row, which leaves the row's loops
 // free of tests.
-void smooth(const Lattice& L, const std::uint8_t* hold, const Field& rx, const Field& ry,
-            Field& ex, Field& ey, Field& tx, Field& ty,
-            int sweeps) {
+void smooth(const Lattice& L, const std::uint8_t* hold, const Field& rx, const Field& ry, Field& ex, Field& ey,
+            Field& tx, Field& ty, int sweeps) {
   auto jacobi = [](const Field& r, const Field& e, Field& t) {
     return [&](std::size_t n, double sw, double s) { t[n] = e[n] + kOmega * ((r[n] + s) / sw - e[n]); };
   };
@@ -114,8 +113,8 @@ void first_sweep(const Lattice& L, const std::uint8_t* hold, const Field& rx, co
 }
 
 // o = A e in row j on the coordinates `hold` leaves free (0 on the others).
-void apply_springs(const Lattice& L, int j, const std::uint8_t* hold, const Field& ex,
-                   const Field& ey, Field& ox, Field& oy) {
+void apply_springs(const Lattice& L, int j, const std::uint8_t* hold, const Field& ex, const Field& ey, Field& ox,
+                   Field& oy) {
   auto product = [](const Field& e, Field& o) {
     return [&](std::size_t n, double sw, double s) { o[n] = sw * e[n] - s; };
   };
@@ -125,8 +124,7 @@ void apply_springs(const Lattice& L, int j, const std::uint8_t* hold, const Fiel
 }
 
 // Σ a·b over both coordinates of row j, in node order.
-double row_dot(const Lattice& L, int j, const Field& ax, const Field& ay,
-               const Field& bx, const Field& by) {
+double row_dot(const Lattice& L, int j, const Field& ax, const Field& ay, const Field& bx, const Field& by) {
   double sum = 0;
   for (std::size_t n = L.node(0, j); n <= L.node(L.W, j); ++n) sum += ax[n] * bx[n] + ay[n] * by[n];
   return sum;
@@ -134,9 +132,8 @@ double row_dot(const Lattice& L, int j, const Field& ax, const Field& ay,
 
 // o = r − A e on the coordinates `hold` leaves free (0 on the others,
 // where r is 0 too).
-void spring_defect(const Lattice& L, const std::uint8_t* hold, const Field& rx,
-                   const Field& ry, const Field& ex, const Field& ey,
-                   Field& ox, Field& oy) {
+void spring_defect(const Lattice& L, const std::uint8_t* hold, const Field& rx, const Field& ry, const Field& ex,
+                   const Field& ey, Field& ox, Field& oy) {
   auto defect = [](const Field& r, const Field& e, Field& o) {
     return [&](std::size_t n, double sw, double s) { o[n] = r[n] - (sw * e[n] - s); };
   };
@@ -164,8 +161,9 @@ namespace {
 
 // Both transfers sum w·value terms into sums begun at +0. A zero weight
 // adds ±0, which leaves such a sum as it is (in round-to-nearest it is +0
-// or nonzero, never −0), so the terms of zero weight, 3 in 4 on a fine
-// node that lies on a coarse one, are skipped: the same bits, less work.
+// or nonzero, never −0), so the terms of zero weight (3 of the 4 of a fine
+// node on a coarse node, 2 on a coarse edge) are skipped: the same bits,
+// less work.
 
 // f_of(m, w) for the coarse nodes m whose nonzero bilinear weights w give
 // fine node (i, j).
@@ -186,8 +184,8 @@ void for_each_weight(const Transfer& T, const Lattice& c, int i, int j, F&& f_of
 // prolongation's weights (its transpose), zero where a coarse node is held.
 // Coarse rows in parallel, each gathering its fine rows in order, so that
 // every coarse node adds its terms in fine node order whatever the threads.
-void restrict_to_coarse(const Lattice& L, const Lattice& C, const Transfer& T, const Field& x,
-                        const Field& y, Field& cx, Field& cy) {
+void restrict_to_coarse(const Lattice& L, const Lattice& C, const Transfer& T, const Field& x, const Field& y,
+                        Field& cx, Field& cy) {
   for_rows(C, [&](int J) {
     const std::size_t row = C.node(0, J);
     std::fill(&cx[row], &cx[row] + std::size_t(C.W + 1), 0.0);
@@ -300,8 +298,7 @@ void HeldSolver::vcycle(std::size_t k) {
 
 // Σ a·b over both coordinates, summed per row and then in row order, so
 // that the result does not depend on the thread count.
-double HeldSolver::dot(const Field& ax, const Field& ay, const Field& bx,
-                       const Field& by) {
+double HeldSolver::dot(const Field& ax, const Field& ay, const Field& bx, const Field& by) {
   const Lattice& L = levels_[level_];
   for_rows(L, [&](int j) { rows_[std::size_t(j)] = row_dot(L, j, ax, ay, bx, by); });
   return sum_of_rows();
@@ -321,7 +318,7 @@ void HeldSolver::solve(const std::vector<std::uint8_t>& held, int iterations, st
   // Conjugate gradients on A d = r over the free coordinates, from d = 0;
   // the residual lives in the top level's r buffer, the V-cycle's input.
   Buffers& top = buffers_.front();
-  Field&rx = top.rx, &ry = top.ry;
+  Field &rx = top.rx, &ry = top.ry;
   spring_residual(L, rx, ry);
   dx.resize(L.nodes());
   dy.resize(L.nodes());

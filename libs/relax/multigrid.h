@@ -19,8 +19,8 @@
 namespace lm::relax::detail {
 
 /// r = b − A x per node and coordinate (0 on held coordinates), i.e. the
-/// sum of the spring forces on the node.
-/// (Vector: std::vector<double> or Field.)
+/// sum of the spring forces on the node. Vector is std::vector<double> or
+/// Field (the solver's own buffers).
 template <class Vector>
 void spring_residual(const Lattice& L, Vector& rx, Vector& ry);
 
