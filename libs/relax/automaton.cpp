@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "relax/shape.h"
@@ -18,6 +19,16 @@ constexpr double kSafeMargin = 1e-3;  // smallest corner altitude, in rest cell 
 constexpr double kMinRigidWidth = 0.85;  // least gutter width, in rest cell sides (validate.cpp asks 0.75)
 
 double harmonic(double a, double b) { return 2.0 * a * b / (a + b); }
+
+// to = from (same size), by blocks in parallel: a step copies whole
+// lattice-sized buffers, 33 MB each at 2048², too much for one thread.
+void copy_field(const Field& from, Field& to) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, from.size(), std::size_t(1) << 16),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      std::copy(from.begin() + std::ptrdiff_t(r.begin()), from.begin() + std::ptrdiff_t(r.end()),
+                                to.begin() + std::ptrdiff_t(r.begin()));
+                    });
+}
 
 }  // namespace
 
@@ -64,7 +75,7 @@ bool Automaton::keeps_gutter_width(const Shape& s, std::size_t c) const {
 void Automaton::place_all(const std::vector<double>& dx, const std::vector<double>& dy, double s) {
   Lattice& L = L_;
   if (stale_) {
-    ne_ = L.energy;
+    copy_field(L.energy, ne_);
     stale_ = false;
   }
   tbb::parallel_for(0, L.H + 1, [&](int j) {
@@ -139,10 +150,10 @@ void Automaton::displace(const std::vector<double>& dx, const std::vector<double
     }
   }
   mark_moved_tiles();
-  L.x = nx_;
-  L.y = ny_;
-  L.area = na_;
-  L.safe = ns_;
+  copy_field(nx_, L.x);
+  copy_field(ny_, L.y);
+  copy_field(na_, L.area);
+  copy_field(ns_, L.safe);
 }
 
 // Tiles that the nodes in the second buffer moved by more than a quarter of
@@ -195,7 +206,8 @@ StepStats Automaton::step(bool full) {
   processed_fraction_ = double(count) / double(tiles);
   all_ = count == tiles;
   if (stale_ && !all_) {
-    nx_ = L_.x, ny_ = L_.y, ne_ = L_.energy, na_ = L_.area, ns_ = L_.safe;
+    copy_field(L_.x, nx_), copy_field(L_.y, ny_), copy_field(L_.energy, ne_);
+    copy_field(L_.area, na_), copy_field(L_.safe, ns_);
   }
   stale_ = false;
   StepStats stats;
