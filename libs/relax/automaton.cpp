@@ -20,6 +20,21 @@ constexpr double kMinRigidWidth = 0.85;  // least gutter width, in rest cell sid
 
 double harmonic(double a, double b) { return 2.0 * a * b / (a + b); }
 
+// Lattices with fewer cells than this (below 64²: at most a tile of 32²)
+// run their passes on the calling thread; a hand-off to another thread
+// costs more than such a pass, and the coarse levels make hundreds of steps.
+constexpr std::size_t kParallelCells = 4096;
+
+// f(k) for every k in [0, count): in parallel on lattices large enough to share.
+template <class Index, class F>
+void for_range(const Lattice& L, Index count, F&& f) {
+  if (L.cells() < kParallelCells) {
+    for (Index k = 0; k < count; ++k) f(k);
+    return;
+  }
+  tbb::parallel_for(Index(0), count, f);
+}
+
 // to = from (same size), by blocks in parallel: a step copies whole
 // lattice-sized buffers, 33 MB each at 2048², too much for one thread.
 void copy_field(const Field& from, Field& to) {
@@ -78,7 +93,7 @@ void Automaton::place_all(const std::vector<double>& dx, const std::vector<doubl
     copy_field(L.energy, ne_);
     stale_ = false;
   }
-  tbb::parallel_for(0, L.H + 1, [&](int j) {
+  for_range(L, L.H + 1, [&](int j) {
     for (int i = 0; i <= L.W; ++i) {
       const std::size_t n = L.node(i, j);
       nx_[n] = (L.kind[n] & kHoldX) ? L.x[n] : std::clamp(L.x[n] + s * dx[n], L.x0, L.x1);
@@ -92,7 +107,7 @@ void Automaton::place_all(const std::vector<double>& dx, const std::vector<doubl
 std::vector<std::size_t> Automaton::failing_placed_cells() {
   Lattice& L = L_;
   std::vector<std::vector<std::size_t>> failed_rows(static_cast<std::size_t>(L.H));
-  tbb::parallel_for(0, L.H, [&](int j) {
+  for_range(L, L.H, [&](int j) {
     for (int i = 0; i < L.W; ++i) {
       const std::size_t c = L.cell(i, j);
       const Shape sh = cell_shape(L, nx_, ny_, i, j);
@@ -160,7 +175,7 @@ void Automaton::displace(const std::vector<double>& dx, const std::vector<double
 // the tolerance become active; the others stay as they were.
 void Automaton::mark_moved_tiles() {
   const Lattice& L = L_;
-  tbb::parallel_for(std::size_t(0), active_.size(), [&](std::size_t t) {
+  for_range(L_, active_.size(), [&](std::size_t t) {
     const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
     const int i_end = ti == tw_ - 1 ? L.W + 1 : (ti + 1) * tile_, j_end = tj == th_ - 1 ? L.H + 1 : (tj + 1) * tile_;
     double move = 0.0;
@@ -240,7 +255,7 @@ void Automaton::energy_pass(StepStats&) {
   const int C = L.channels;
   auto exchanges = [&](int i, int j) { return L.chart[L.cell(i, j)] && (all_ || cell_processed(i, j)); };
   if (p_.dynamic) {
-    tbb::parallel_for(std::size_t(0), processed_.size(), [&](std::size_t t) {
+    for_range(L_, processed_.size(), [&](std::size_t t) {
       if (!processed_[t]) return;
       const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
       for (int j = tj * tile_; j < std::min(H, (tj + 1) * tile_); ++j)
@@ -259,7 +274,7 @@ void Automaton::energy_pass(StepStats&) {
         }
     });
   }
-  tbb::parallel_for(std::size_t(0), processed_.size(), [&](std::size_t t) {
+  for_range(L_, processed_.size(), [&](std::size_t t) {
     if (!processed_[t]) return;
     const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
     double diff = 0.0;
@@ -306,7 +321,7 @@ void Automaton::energy_pass(StepStats&) {
 void Automaton::node_pass(StepStats&) {
   Lattice& L = L_;
   const int W = L.W, H = L.H;
-  tbb::parallel_for(std::size_t(0), processed_.size(), [&](std::size_t t) {
+  for_range(L_, processed_.size(), [&](std::size_t t) {
     if (!processed_[t]) return;
     const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
     const int i_end = ti == tw_ - 1 ? W + 1 : (ti + 1) * tile_, j_end = tj == th_ - 1 ? H + 1 : (tj + 1) * tile_;
@@ -369,7 +384,7 @@ void Automaton::cell_pass(StepStats& stats) {
   for (auto& f : failed) f.clear();
   Field& na = na_;
   Field& ns = ns_;
-  tbb::parallel_for(std::size_t(0), touched_.size(), [&](std::size_t t) {
+  for_range(L_, touched_.size(), [&](std::size_t t) {
     if (!touched_[t]) return;
     const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
     for (int j = tj * tile_; j < std::min(H, (tj + 1) * tile_); ++j)
@@ -431,7 +446,7 @@ void Automaton::cell_pass(StepStats& stats) {
     }
     return;
   }
-  tbb::parallel_for(std::size_t(0), touched_.size(), [&](std::size_t t) {
+  for_range(L_, touched_.size(), [&](std::size_t t) {
     const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
     if (processed_[t]) {
       const int i_end = ti == tw_ - 1 ? W + 1 : (ti + 1) * tile_, j_end = tj == th_ - 1 ? H + 1 : (tj + 1) * tile_;
