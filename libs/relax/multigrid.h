@@ -19,8 +19,23 @@
 namespace lm::relax::detail {
 
 /// r = b − A x per node and coordinate (0 on held coordinates), i.e. the
-/// sum of the spring forces on the node.
-void spring_residual(const Lattice& L, std::vector<double>& rx, std::vector<double>& ry);
+/// sum of the spring forces on the node. Vector is std::vector<double> or
+/// Field (the solver's own buffers).
+template <class Vector>
+void spring_residual(const Lattice& L, Vector& rx, Vector& ry);
+
+/// Where the fine nodes 0..fine_n of one axis sit in the coarse cells:
+/// node i in cell cell[i] at parameter t[i] (bilinear prolongation).
+struct AxisMap {
+  AxisMap(int fine_n, int coarse_cells);
+  std::vector<int> cell;
+  std::vector<double> t;
+};
+
+/// The prolongation from one lattice to the next finer one, per axis.
+struct Transfer {
+  AxisMap across, down;
+};
 
 /// The held correction of `levels[level]` (levels[level+1] must exist); it
 /// keeps its buffers from call to call. The lattices must outlive it.
@@ -35,17 +50,19 @@ class HeldSolver {
 
  private:
   struct Buffers {
-    std::vector<double> rx, ry, ex, ey, tx, ty, ox, oy;
+    Field rx, ry, ex, ey, tx, ty, ox, oy;
   };
   void vcycle(std::size_t k);
-  double dot(const std::vector<double>& ax, const std::vector<double>& ay, const std::vector<double>& bx,
-             const std::vector<double>& by);
+  double sum_of_rows() const;  ///< Σ rows_, in row order
+  double dot(const Field& ax, const Field& ay, const Field& bx, const Field& by);
 
   const std::vector<Lattice>& levels_;
   std::size_t level_;
   std::vector<std::uint8_t> hold_;  ///< per node of levels_[level_]: kHoldX / kHoldY bits
   std::vector<Buffers> buffers_;    ///< per level from level_ down
-  std::vector<double> px_, py_, qx_, qy_, rows_;
+  std::vector<Transfer> transfers_; ///< from each level of buffers_ to the next coarser
+  Field px_, py_, qx_, qy_;
+  std::vector<double> rows_;
 };
 
 }  // namespace lm::relax::detail
