@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "relax/shape.h"
@@ -18,6 +19,31 @@ constexpr double kSafeMargin = 1e-3;  // smallest corner altitude, in rest cell 
 constexpr double kMinRigidWidth = 0.85;  // least gutter width, in rest cell sides (validate.cpp asks 0.75)
 
 double harmonic(double a, double b) { return 2.0 * a * b / (a + b); }
+
+// Lattices with fewer cells than this (below 64²: at most a tile of 32²)
+// run their passes on the calling thread; a hand-off to another thread
+// costs more than such a pass, and the coarse levels make hundreds of steps.
+constexpr std::size_t kParallelCells = 4096;
+
+// f(k) for every k in [0, count): in parallel on lattices large enough to share.
+template <class Index, class F>
+void for_range(const Lattice& L, Index count, F&& f) {
+  if (L.cells() < kParallelCells) {
+    for (Index k = 0; k < count; ++k) f(k);
+    return;
+  }
+  tbb::parallel_for(Index(0), count, f);
+}
+
+// to = from (same size), by blocks in parallel: a step copies whole
+// lattice-sized buffers, 33 MB each at 2048², too much for one thread.
+void copy_field(const Field& from, Field& to) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, from.size(), std::size_t(1) << 16),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      std::copy(from.begin() + std::ptrdiff_t(r.begin()), from.begin() + std::ptrdiff_t(r.end()),
+                                to.begin() + std::ptrdiff_t(r.begin()));
+                    });
+}
 
 }  // namespace
 
@@ -52,22 +78,22 @@ bool Automaton::cell_passes(const Shape& s, std::size_t c) const {
 // promise this where a row's charts want more room than the row has.
 bool Automaton::keeps_gutter_width(const Shape& s, std::size_t c) const {
   const double least = kMinRigidWidth * std::sqrt(L_.nominal_area);
-  const bool narrow_h = L_.rigid_h[c] && s.width_h < least, narrow_v = L_.rigid_v[c] && s.width_v < least;
+  const bool narrow_h = L_.rigid_h[c] && s.width_h() < least, narrow_v = L_.rigid_v[c] && s.width_v() < least;
   if (!narrow_h && !narrow_v) return true;
   // Narrow, but a cell that starts narrower may still widen.
   const int i = int(c % std::size_t(L_.W)), j = int(c / std::size_t(L_.W));
   const Shape now = cell_shape(L_, L_.x, L_.y, i, j);
-  return !(narrow_h && s.width_h < now.width_h) && !(narrow_v && s.width_v < now.width_v);
+  return !(narrow_h && s.width_h() < now.width_h()) && !(narrow_v && s.width_v() < now.width_v());
 }
 
 // The second buffer's nodes moved by s·(dx, dy) from the current ones.
 void Automaton::place_all(const std::vector<double>& dx, const std::vector<double>& dy, double s) {
   Lattice& L = L_;
   if (stale_) {
-    ne_ = L.energy;
+    copy_field(L.energy, ne_);
     stale_ = false;
   }
-  tbb::parallel_for(0, L.H + 1, [&](int j) {
+  for_range(L, L.H + 1, [&](int j) {
     for (int i = 0; i <= L.W; ++i) {
       const std::size_t n = L.node(i, j);
       nx_[n] = (L.kind[n] & kHoldX) ? L.x[n] : std::clamp(L.x[n] + s * dx[n], L.x0, L.x1);
@@ -81,7 +107,7 @@ void Automaton::place_all(const std::vector<double>& dx, const std::vector<doubl
 std::vector<std::size_t> Automaton::failing_placed_cells() {
   Lattice& L = L_;
   std::vector<std::vector<std::size_t>> failed_rows(static_cast<std::size_t>(L.H));
-  tbb::parallel_for(0, L.H, [&](int j) {
+  for_range(L, L.H, [&](int j) {
     for (int i = 0; i < L.W; ++i) {
       const std::size_t c = L.cell(i, j);
       const Shape sh = cell_shape(L, nx_, ny_, i, j);
@@ -105,7 +131,8 @@ void Automaton::displace(const std::vector<double>& dx, const std::vector<double
   const int W = L.W, H = L.H;
   place_all(dx, dy, 1.0);
   std::vector<std::size_t> failing = failing_placed_cells();
-  std::vector<std::uint8_t> halvings(L.nodes(), 0);
+  std::vector<std::uint8_t>& halvings = halvings_;
+  halvings.assign(L.nodes(), 0);
   while (!failing.empty()) {
     std::vector<std::size_t> nodes;
     for (const std::size_t c : failing) {
@@ -138,17 +165,17 @@ void Automaton::displace(const std::vector<double>& dx, const std::vector<double
     }
   }
   mark_moved_tiles();
-  L.x = nx_;
-  L.y = ny_;
-  L.area = na_;
-  L.safe = ns_;
+  copy_field(nx_, L.x);
+  copy_field(ny_, L.y);
+  copy_field(na_, L.area);
+  copy_field(ns_, L.safe);
 }
 
 // Tiles that the nodes in the second buffer moved by more than a quarter of
 // the tolerance become active; the others stay as they were.
 void Automaton::mark_moved_tiles() {
   const Lattice& L = L_;
-  for (std::size_t t = 0; t < active_.size(); ++t) {
+  for_range(L_, active_.size(), [&](std::size_t t) {
     const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
     const int i_end = ti == tw_ - 1 ? L.W + 1 : (ti + 1) * tile_, j_end = tj == th_ - 1 ? L.H + 1 : (tj + 1) * tile_;
     double move = 0.0;
@@ -158,7 +185,7 @@ void Automaton::mark_moved_tiles() {
         move = std::max({move, std::abs(nx_[n] - L.x[n]), std::abs(ny_[n] - L.y[n])});
       }
     if (move > 0.25 * p_.tolerance) active_[t] = 1;
-  }
+  });
 }
 
 bool Automaton::node_processed(int i, int j) const {
@@ -194,7 +221,8 @@ StepStats Automaton::step(bool full) {
   processed_fraction_ = double(count) / double(tiles);
   all_ = count == tiles;
   if (stale_ && !all_) {
-    nx_ = L_.x, ny_ = L_.y, ne_ = L_.energy, na_ = L_.area, ns_ = L_.safe;
+    copy_field(L_.x, nx_), copy_field(L_.y, ny_), copy_field(L_.energy, ne_);
+    copy_field(L_.area, na_), copy_field(L_.safe, ns_);
   }
   stale_ = false;
   StepStats stats;
@@ -227,7 +255,7 @@ void Automaton::energy_pass(StepStats&) {
   const int C = L.channels;
   auto exchanges = [&](int i, int j) { return L.chart[L.cell(i, j)] && (all_ || cell_processed(i, j)); };
   if (p_.dynamic) {
-    tbb::parallel_for(std::size_t(0), processed_.size(), [&](std::size_t t) {
+    for_range(L_, processed_.size(), [&](std::size_t t) {
       if (!processed_[t]) return;
       const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
       for (int j = tj * tile_; j < std::min(H, (tj + 1) * tile_); ++j)
@@ -246,7 +274,7 @@ void Automaton::energy_pass(StepStats&) {
         }
     });
   }
-  tbb::parallel_for(std::size_t(0), processed_.size(), [&](std::size_t t) {
+  for_range(L_, processed_.size(), [&](std::size_t t) {
     if (!processed_[t]) return;
     const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
     double diff = 0.0;
@@ -293,7 +321,7 @@ void Automaton::energy_pass(StepStats&) {
 void Automaton::node_pass(StepStats&) {
   Lattice& L = L_;
   const int W = L.W, H = L.H;
-  tbb::parallel_for(std::size_t(0), processed_.size(), [&](std::size_t t) {
+  for_range(L_, processed_.size(), [&](std::size_t t) {
     if (!processed_[t]) return;
     const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
     const int i_end = ti == tw_ - 1 ? W + 1 : (ti + 1) * tile_, j_end = tj == th_ - 1 ? H + 1 : (tj + 1) * tile_;
@@ -354,9 +382,9 @@ void Automaton::cell_pass(StepStats& stats) {
   std::vector<std::vector<std::size_t>>& failed = failed_;
   failed.resize(processed_.size());
   for (auto& f : failed) f.clear();
-  std::vector<double>& na = na_;
-  std::vector<double>& ns = ns_;
-  tbb::parallel_for(std::size_t(0), touched_.size(), [&](std::size_t t) {
+  Field& na = na_;
+  Field& ns = ns_;
+  for_range(L_, touched_.size(), [&](std::size_t t) {
     if (!touched_[t]) return;
     const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
     for (int j = tj * tile_; j < std::min(H, (tj + 1) * tile_); ++j)
@@ -418,7 +446,7 @@ void Automaton::cell_pass(StepStats& stats) {
     }
     return;
   }
-  tbb::parallel_for(std::size_t(0), touched_.size(), [&](std::size_t t) {
+  for_range(L_, touched_.size(), [&](std::size_t t) {
     const int ti = int(t % std::size_t(tw_)), tj = int(t / std::size_t(tw_));
     if (processed_[t]) {
       const int i_end = ti == tw_ - 1 ? W + 1 : (ti + 1) * tile_, j_end = tj == th_ - 1 ? H + 1 : (tj + 1) * tile_;

@@ -51,6 +51,9 @@ struct Runner {
   const RelaxOptions& o;
   double reference = 1.0;  // density shown white in frames
   int steps = 0;
+  // The held correction's displacement, kept from call to call: fresh
+  // buffers cost page faults every time.
+  std::vector<double> dx{}, dy{};
 
   // A coarse level only gives the next finer one its start, so it settles to
   // the same fraction of its own cell size as the finest level does of a texel.
@@ -80,7 +83,6 @@ struct Runner {
   // allow (Automaton::displace); then the energy evened out on the moved
   // cells (even_out_energy).
   void correct(Lattice& L, Automaton& automaton, detail::HeldSolver& solver, const std::vector<std::uint8_t>& held) {
-    std::vector<double> dx, dy;
     solver.solve(held, kHeldIterations, dx, dy);
     automaton.displace(dx, dy);
     detail::even_out_energy(L, kEnergySweeps);
