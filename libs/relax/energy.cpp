@@ -20,7 +20,7 @@ double symmetric_sum(std::size_t n, F&& f) {
 // a column) to the run's mean density ρ̄: the edge after the m-th cell
 // carries f_m = Σ_{k ≤ m} (e_k − ρ̄ a_k), which leaves e'_m = ρ̄ a_m, so
 // every cell is set to that directly (conserved to rounding).
-void even_out_run(const std::vector<std::size_t>& run, const std::vector<double>& area, double* e) {
+void even_out_run(const std::vector<std::size_t>& run, const Field& area, double* e) {
   const double energy = symmetric_sum(run.size(), [&](std::size_t k) { return e[run[k]]; });
   const double total_area = symmetric_sum(run.size(), [&](std::size_t k) { return area[run[k]]; });
   const double density = energy / total_area;
@@ -62,7 +62,7 @@ void even_out_energy(Lattice& L, int sweeps) {
   if (L.channels == 1) {
     // The mean of rows-then-columns and columns-then-rows, so that the
     // correction commutes with the symmetries of the square.
-    std::vector<double> rows_first(cells), columns_first(cells);
+    Field rows_first(cells), columns_first(cells);
     for (int s = 0; s < sweeps; ++s) {
       rows_first = L.energy;
       even_out_rows(L, rows_first.data());
