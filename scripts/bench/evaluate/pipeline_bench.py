@@ -38,7 +38,10 @@ Experiments, each one CSV in --results:
   --sweep resolution, and the texel count at which its error (at transitions,
   and overall) equals each adaptive result's, as a ratio to the adaptive
   texel count: interpolated log-log between the sweep points that bracket
-  it, and from a power-law fit over the whole sweep.
+  it, and from a power-law fit over the whole sweep. --sweep-from takes the
+  sweep from an earlier run's standard_sweep.csv instead (new adaptive runs
+  against the old standard layouts, which are the same when only relax,
+  remap or the wavelet options changed).
 - scenes.csv: every --pictures scene at --picture-resolution after one
   pass, with its side-by-side picture copied to --images as
   SCENE-compare.png (scripts/pictures; the texel grid is in --work's
@@ -214,6 +217,17 @@ def run_standard(pipeline):
     log(f"{pipeline.scene} {pipeline.resolution}^2 standard: {time.perf_counter() - start:.0f} s, "
         f"{failure or 'ok'}")
     return scored_row(pipeline, 0, failure)
+
+
+def read_sweep(path, scenes):
+    """The standard sweep rows of an earlier run's standard_sweep.csv, for the given scenes."""
+    numeric = {"resolution": int, "texels": int}
+    rows = []
+    for row in csv.DictReader(open(path)):
+        if row["scene"] in scenes:
+            rows.append({k: numeric.get(k, float)(v) if v and k not in ("scene", "status") else v or None
+                         for k, v in row.items()})
+    return rows
 
 
 def equal_error_texels(sweep, target):
@@ -460,6 +474,8 @@ def parse_args():
                    help="[SCENE@]RES:K, comma-separated: resolution and most passes, for every scene or one")
     p.add_argument("--sweep", default=DEFAULT_SWEEP,
                    help="[SCENE@]RES, comma-separated: standard layout resolutions, for every scene or one")
+    p.add_argument("--sweep-from", type=pathlib.Path,
+                   help="standard_sweep.csv of an earlier run: its rows stand for --sweep (nothing is re-run)")
     p.add_argument("--pictures", default="all", help="scenes to picture, 'all' for scenes/*.gltf, '' for none")
     p.add_argument("--picture-resolution", type=int, default=256, help="resolution of the --pictures runs")
     p.add_argument("--points", type=int, default=40000, help="evaluate's surface points")
@@ -490,9 +506,10 @@ def main():
             rows, stages = run_adaptive(Pipeline(a, scene, res), passes)
             run_rows += rows
             stage_rows += stages
-    sweep_rows = [next(r for r in run_rows if r["scene"] == scene and r["resolution"] == res and r["passes"] == 0)
-                  if res in dict(runs_of(a.runs, scene)) else run_standard(Pipeline(a, scene, res))
-                  for scene in a.scenes for res in sweep_of(a.sweep, scene)]
+    sweep_rows = read_sweep(a.sweep_from, a.scenes) if a.sweep_from else \
+        [next(r for r in run_rows if r["scene"] == scene and r["resolution"] == res and r["passes"] == 0)
+         if res in dict(runs_of(a.runs, scene)) else run_standard(Pipeline(a, scene, res))
+         for scene in a.scenes for res in sweep_of(a.sweep, scene)]
     scene_rows = [picture_row(Pipeline(a, scene, a.picture_resolution), a.images) for scene in a.pictures]
     equal_rows = equal_error_rows(run_rows, sweep_rows)
     # Only the experiments that ran: a partial rerun (say --pictures '') keeps the other CSVs.
