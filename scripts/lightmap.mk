@@ -27,10 +27,11 @@ BAKE_OPTS ?=
 # the demo it took the density gain at transitions from 1.03x to 1.12x.
 # The gradient's band around an edge is as wide as the filter in texels, so a
 # fixed filter narrows it in metres as the resolution grows. From 768² on the
-# 16-tap d16 replaces d4: at 1024², one pass, it took the RMSE at transitions
-# from 0.64x to 0.43x the standard layout's on hard_shadow and from 0.54x to
-# 0.48x on the demo (relax there 644 s CPU against 81 s). At 512² d12 cost the
-# demo 8 % more error, and at 256² d20 lost on both (docs/benchmarks.md).
+# 16-tap d16 replaces d4: at 1024², one pass, the RMSE at transitions is
+# 0.43x the standard layout's on hard_shadow (0.64x with d4) and 0.48x on the
+# demo (0.54x), but the demo's relax takes 644 s CPU against 81 s. At 512² d12
+# cost the demo 8 % more error, and at 256² d20 lost on both scenes
+# (docs/benchmarks.md, "The wavelet filter against the resolution").
 wide_filter := $(shell [ $(RESOLUTION) -ge 768 ] && echo --filter d16)
 WAVELET_OPTS ?= $(strip --gamma 0.5 $(wide_filter))
 # --dynamic: the transfer coefficient at each edge's stability bound. The
