@@ -226,4 +226,15 @@ TEST_P(NearDegenerateWarp, RemapWritesAValidLayoutOrFailsInOneLine) {
 INSTANTIATE_TEST_SUITE_P(Stress, NearDegenerateWarp, ::testing::Range(0, int(degenerate_warps().size())),
                          [](const auto& test) { return std::string(degenerate_warps()[std::size_t(test.param)].name); });
 
+// A real gradient on which relax once refused its own warp (a prolonged
+// gutter cell under the validated width; tests/stress/findings/README.md).
+TEST(RealGradient, HardShadowsPipelineGradientRelaxesToAValidWarp) {
+  const fs::path gradient =
+      fs::path(LM_SOURCE_DIR) / "tests" / "stress" / "findings" / "relax-gutter-width-hard-shadow-256" / "gradient.exr";
+  const fs::path warp = lm::test::scratch_dir() / "warp.exr";
+  const auto r = run("relax", quoted(gradient) + " --dynamic --quiet -o " + quoted(warp));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_valid_warp(warp);
+}
+
 }  // namespace
