@@ -29,7 +29,9 @@ class MemoryStream : public Imf::IStream {
  public:
   MemoryStream(const std::string& name, std::string bytes) : Imf::IStream(name.c_str()), bytes_(std::move(bytes)) {}
   bool read(char c[], int n) override {
-    if (position_ + std::uint64_t(n) > bytes_.size()) throw Error(fileName(), "truncated EXR file");
+    // A corrupt offset table can seek anywhere, so position_ + n may wrap.
+    if (n < 0 || position_ > bytes_.size() || std::uint64_t(n) > bytes_.size() - position_)
+      throw Error(fileName(), "truncated EXR file");
     std::memcpy(c, bytes_.data() + position_, std::size_t(n));
     position_ += std::uint64_t(n);
     return position_ < bytes_.size();
