@@ -203,22 +203,30 @@ struct Penumbra {
   }
 };
 
-// RMS error over penumbra texels (|x| < 0.45), relative to the unshadowed
-// irradiance of each texel (the penumbra's dark end would otherwise divide by ~0).
-double penumbra_error(const Penumbra& setup, const BakeResult& r, int res) {
+// RMS error over penumbra texels (|x| < 0.45, |y| ≤ 1) of the baked value
+// baked(x, y) against expected(px, py), relative to the unshadowed
+// irradiance open(px, py) of each texel (the penumbra's dark end would
+// otherwise divide by ~0).
+template <class Baked, class Expected, class Open>
+double penumbra_rms(int res, Baked&& baked, Expected&& expected, Open&& open) {
   double sum = 0;
   int count = 0;
   for (int y = 0; y < res; ++y) {
     for (int x = 0; x < res; ++x) {
       const double px = texel_world(x, res, kSize), py = texel_world(y, res, kSize);
       if (std::abs(px) >= 0.45 || std::abs(py) > 1.0) continue;
-      const double open = test::rectangle_irradiance(10, -0.5, 0.5, -0.5, 0.5, 2.0, px, py);
-      const double e = (texel(r, x, y) - setup.expected(px, py)) / open;
+      const double e = (baked(x, y) - expected(px, py)) / open(px, py);
       sum += e * e;
       ++count;
     }
   }
   return std::sqrt(sum / count);
+}
+
+double penumbra_error(const Penumbra& setup, const BakeResult& r, int res) {
+  return penumbra_rms(
+      res, [&](int x, int y) { return texel(r, x, y); }, [&](double px, double py) { return setup.expected(px, py); },
+      [](double px, double py) { return test::rectangle_irradiance(10, -0.5, 0.5, -0.5, 0.5, 2.0, px, py); });
 }
 
 TEST(Direct, SoftShadowConvergesToTheClosedFormAtLeastAsFastAsOneOverRootN) {
@@ -261,20 +269,11 @@ TEST(Direct, TwoColouredEmittersEachCastTheirOwnPenumbra) {
   const double lows[2] = {-0.5, 0.0};  // red, blue
   for (int light = 0; light < 2; ++light) {
     const double lo = lows[light], hi = lo + 0.5;
-    double sum = 0;
-    int count = 0;
-    for (int y = 0; y < res; ++y) {
-      for (int x = 0; x < res; ++x) {
-        const double px = texel_world(x, res, kSize), py = texel_world(y, res, kSize);
-        if (std::abs(px) >= 0.45 || std::abs(py) > 1.0) continue;
-        const double open = test::rectangle_irradiance(10, lo, hi, -0.5, 0.5, 2.0, px, py);
-        const double expected = test::rectangle_irradiance(10, std::clamp(-px, lo, hi), hi, -0.5, 0.5, 2.0, px, py);
-        const double e = (r.lightmap.at(light == 0 ? 0 : 2, x, y) - expected) / open;
-        sum += e * e;
-        ++count;
-      }
-    }
-    EXPECT_LT(std::sqrt(sum / count), 0.02) << (light == 0 ? "red" : "blue");
+    const double error = penumbra_rms(
+        res, [&](int x, int y) { return double(r.lightmap.at(light == 0 ? 0 : 2, x, y)); },
+        [&](double px, double py) { return test::rectangle_irradiance(10, std::clamp(-px, lo, hi), hi, -0.5, 0.5, 2.0, px, py); },
+        [&](double px, double py) { return test::rectangle_irradiance(10, lo, hi, -0.5, 0.5, 2.0, px, py); });
+    EXPECT_LT(error, 0.02) << (light == 0 ? "red" : "blue");
   }
 }
 
