@@ -20,21 +20,6 @@ constexpr double kMinRigidWidth = 0.85;  // least gutter width, in rest cell sid
 
 double harmonic(double a, double b) { return 2.0 * a * b / (a + b); }
 
-// Lattices with fewer cells than this (below 64²: at most a tile of 32²)
-// run their passes on the calling thread; a hand-off to another thread
-// costs more than such a pass, and the coarse levels make hundreds of steps.
-constexpr std::size_t kParallelCells = 4096;
-
-// f(k) for every k in [0, count): in parallel on lattices large enough to share.
-template <class Index, class F>
-void for_range(const Lattice& L, Index count, F&& f) {
-  if (L.cells() < kParallelCells) {
-    for (Index k = 0; k < count; ++k) f(k);
-    return;
-  }
-  tbb::parallel_for(Index(0), count, f);
-}
-
 // to = from (same size), by blocks in parallel: a step copies whole
 // lattice-sized buffers, 33 MB each at 2048², too much for one thread.
 void copy_field(const Field& from, Field& to) {

@@ -2,8 +2,6 @@
 
 #include <vector>
 
-#include <tbb/parallel_for.h>
-
 namespace lm::relax::detail {
 namespace {
 
@@ -44,33 +42,31 @@ void even_out_line(const Lattice& L, int line, int length, CellOf&& cell_of, dou
 }
 
 void even_out_rows(Lattice& L, double* e) {
-  tbb::parallel_for(0, L.H, [&](int j) {
+  for_range(L, L.H, [&](int j) {
     even_out_line(L, j, L.W, [&](int row, int i) { return L.cell(i, row); }, e);
   });
 }
 
 void even_out_columns(Lattice& L, double* e) {
-  tbb::parallel_for(0, L.W, [&](int i) {
+  for_range(L, L.W, [&](int i) {
     even_out_line(L, i, L.H, [&](int column, int j) { return L.cell(column, j); }, e);
   });
 }
 
 }  // namespace
 
-void even_out_energy(Lattice& L, int sweeps) {
+void even_out_energy(Lattice& L, int sweeps, Field& scratch) {
   const std::size_t cells = L.cells();
   if (L.channels == 1) {
-    // The mean of rows-then-columns and columns-then-rows, so that the
-    // correction commutes with the symmetries of the square.
-    Field rows_first(cells), columns_first(cells);
+    // The mean of rows-then-columns (in `scratch`) and columns-then-rows (in
+    // place), so that the correction commutes with the symmetries of the square.
     for (int s = 0; s < sweeps; ++s) {
-      rows_first = L.energy;
-      even_out_rows(L, rows_first.data());
-      even_out_columns(L, rows_first.data());
-      columns_first = L.energy;
-      even_out_columns(L, columns_first.data());
-      even_out_rows(L, columns_first.data());
-      for (std::size_t c = 0; c < cells; ++c) L.energy[c] = 0.5 * (rows_first[c] + columns_first[c]);
+      scratch = L.energy;
+      even_out_rows(L, scratch.data());
+      even_out_columns(L, scratch.data());
+      even_out_columns(L, L.energy.data());
+      even_out_rows(L, L.energy.data());
+      for (std::size_t c = 0; c < cells; ++c) L.energy[c] = 0.5 * (scratch[c] + L.energy[c]);
     }
     return;
   }

@@ -17,7 +17,8 @@ namespace lm::relax::detail {
 /// rounding) and never negative.
 /// `sweeps` sweeps, each the mean of rows-then-columns and columns-then-rows
 /// (isotropic; one is exact on an undeformed rectangular chart, and each
-/// cuts the density spread of a deformed one 20-50 times).
-void even_out_energy(Lattice& L, int sweeps);
+/// cuts the density spread of a deformed one 20-50 times). `scratch` is a
+/// buffer the caller keeps from call to call (a fresh one costs page faults).
+void even_out_energy(Lattice& L, int sweeps, Field& scratch);
 
 }  // namespace lm::relax::detail

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <tbb/parallel_for.h>
+
 #include "core/texels.h"
 #include "relax/relax.h"
 
@@ -65,6 +67,20 @@ Lattice coarsen(const Lattice& fine);
 /// keeps every sub-cell strictly convex) and spreads each coarse cell's
 /// energy over its chart children in proportion to their areas.
 void prolong(const Lattice& coarse, Lattice& fine);
+
+/// f(k) for every k in [0, count), for callers whose iterations are
+/// independent (the result does not depend on the order): in parallel when
+/// `L` has at least `parallel_cells` cells, else on the calling thread — a
+/// hand-off to another thread costs more than a pass over a small lattice,
+/// and the coarse levels make hundreds of passes.
+template <class Index, class F>
+void for_range(const Lattice& L, Index count, F&& f, std::size_t parallel_cells = 4096) {
+  if (L.cells() < parallel_cells) {
+    for (Index k = 0; k < count; ++k) f(k);
+    return;
+  }
+  tbb::parallel_for(Index(0), count, f);
+}
 
 /// Total energy (all channels), summed in a fixed order.
 double total_energy(const Lattice& L);

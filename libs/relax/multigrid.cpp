@@ -2,24 +2,19 @@
 
 #include <algorithm>
 
-#include <tbb/parallel_for.h>
 
 namespace lm::relax::detail {
 namespace {
 
 constexpr double kOmega = 0.8;
-// Lattices with fewer nodes than this are swept on one thread: a V-cycle
-// makes hundreds of sweeps of its coarsest lattices, too small to share.
-constexpr std::size_t kParallelNodes = 16384;
+// Lattices below ~128² are swept on one thread: a V-cycle makes hundreds
+// of sweeps of its coarsest lattices, too small to share.
+constexpr std::size_t kParallelSweepCells = 16384;
 
 // f(j) for every node row j; rows are independent, so the order is free.
 template <class F>
 void for_rows(const Lattice& L, F&& f) {
-  if (L.nodes() < kParallelNodes) {
-    for (int j = 0; j <= L.H; ++j) f(j);
-    return;
-  }
-  tbb::parallel_for(0, L.H + 1, f);
+  for_range(L, L.H + 1, f, kParallelSweepCells);
 }
 constexpr int kSmooth = 2;
 constexpr int kCoarsestSweeps = 200;
@@ -211,8 +206,7 @@ void restrict_to_coarse(const Lattice& L, const Lattice& C, const Transfer& T, c
 
 }  // namespace
 
-template <class Vector>
-void spring_residual(const Lattice& L, Vector& rx, Vector& ry) {
+void spring_residual(const Lattice& L, Field& rx, Field& ry) {
   rx.resize(L.nodes());  // every node is written below
   ry.resize(L.nodes());
   const int W = L.W, H = L.H;
@@ -248,8 +242,6 @@ void spring_residual(const Lattice& L, Vector& rx, Vector& ry) {
   });
 }
 
-template void spring_residual(const Lattice&, std::vector<double>&, std::vector<double>&);
-template void spring_residual(const Lattice&, Field&, Field&);
 
 HeldSolver::HeldSolver(const std::vector<Lattice>& levels, std::size_t level)
     : levels_(levels), level_(level), hold_(levels[level].nodes()) {

@@ -19,10 +19,8 @@
 namespace lm::relax::detail {
 
 /// r = b − A x per node and coordinate (0 on held coordinates), i.e. the
-/// sum of the spring forces on the node. Vector is std::vector<double> or
-/// Field (the solver's own buffers).
-template <class Vector>
-void spring_residual(const Lattice& L, Vector& rx, Vector& ry);
+/// sum of the spring forces on the node.
+void spring_residual(const Lattice& L, Field& rx, Field& ry);
 
 /// Where the fine nodes 0..fine_n of one axis sit in the coarse cells:
 /// node i in cell cell[i] at parameter t[i] (bilinear prolongation).

@@ -15,7 +15,7 @@ namespace lm::relax::detail {
 namespace {
 
 double largest_force(const Lattice& L) {
-  std::vector<double> rx, ry;
+  Field rx, ry;
   spring_residual(L, rx, ry);
   double largest = 0.0;
   for (std::size_t n = 0; n < rx.size(); ++n) largest = std::max({largest, std::abs(rx[n]), std::abs(ry[n])});
@@ -50,7 +50,7 @@ TEST(HeldSolver, PutsTheFreeNodesAtTheSpringEquilibriumAndLeavesTheHeldOnes) {
   }
   // The forces left are on held coordinates only (the solve stops when the
   // residual has fallen by 10³).
-  std::vector<double> rx, ry;
+  Field rx, ry;
   spring_residual(L, rx, ry);
   double free_force = 0.0, held_force = 0.0;
   for (std::size_t n = 0; n < L.nodes(); ++n) {

@@ -51,9 +51,10 @@ struct Runner {
   const RelaxOptions& o;
   double reference = 1.0;  // density shown white in frames
   int steps = 0;
-  // The held correction's displacement, kept from call to call: fresh
-  // buffers cost page faults every time.
+  // The corrections' buffers, kept from call to call: fresh ones cost page
+  // faults every time.
   std::vector<double> dx{}, dy{};
+  detail::Field energy_scratch{};
 
   // A coarse level only gives the next finer one its start, so it settles to
   // the same fraction of its own cell size as the finest level does of a texel.
@@ -85,7 +86,7 @@ struct Runner {
   void correct(Lattice& L, Automaton& automaton, detail::HeldSolver& solver, const std::vector<std::uint8_t>& held) {
     solver.solve(held, kHeldIterations, dx, dy);
     automaton.displace(dx, dy);
-    detail::even_out_energy(L, kEnergySweeps);
+    detail::even_out_energy(L, kEnergySweeps, energy_scratch);
   }
 
   // Multi-resolution: cycles of coarse-grid corrections (levels[l+1 ...])
