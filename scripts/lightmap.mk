@@ -29,7 +29,8 @@ BAKE_OPTS ?=
 # fixed filter narrows it in metres as the resolution grows. From 768² on the
 # 16-tap d16 replaces d4: at 1024², one pass, the RMSE at transitions is
 # 0.43x the standard layout's on hard_shadow (0.64x with d4) and 0.48x on the
-# demo (0.54x), but the demo's relax takes 644 s CPU against 81 s. At 512² d12
+# demo (0.54x), but the demo's relax costs more: 644 s CPU against 81 s with
+# session 4's relax, 511 s against 247 s with session 5's (idle). At 512² d12
 # cost the demo 8 % more error, and at 256² d20 lost on both scenes
 # (docs/benchmarks.md, "The wavelet filter against the resolution").
 wide_filter := $(shell [ $(RESOLUTION) -ge 768 ] && echo --filter d16)
