@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 
@@ -30,11 +31,17 @@ inline std::string slurp(const std::filesystem::path& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+/// The scratch root of this build tree: two build trees (worktrees) running
+/// the same test at once must not delete each other's files.
+inline std::filesystem::path scratch_root() {
+  return std::filesystem::temp_directory_path() / "lm-tests" /
+         ("build-" + std::to_string(std::hash<std::string>{}(LM_TOOLS_DIR)));
+}
+
 /// A fresh empty folder named after the running test, removed first if present.
 inline std::filesystem::path scratch_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "lm-tests" /
-                                    (std::string(info->test_suite_name()) + "." + info->name());
+  const std::filesystem::path dir = scratch_root() / (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -42,7 +49,7 @@ inline std::filesystem::path scratch_dir() {
 
 /// Runs `tool args` through the shell (args already quoted as needed).
 inline ToolRun run(const std::string& tool, const std::string& args) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "lm-tests";
+  const std::filesystem::path dir = scratch_root();
   std::filesystem::create_directories(dir);
   const std::string stem = (dir / ("run-" + std::to_string(::getpid()))).string();
   const std::string command =
