@@ -74,7 +74,7 @@ std::vector<Eigen::Vector2d> fallback_offsets() {
 bool texel_points(const BakeScene& scene, const TexelCover& cover, const BakeOptions& options, int x, int y,
                   TilePoints& out, BakeStats& stats) {
   const int texel = y * cover.width + x;
-  const ValidityOptions validity{options.validity_rays, 0.5};
+  const ValidityOptions validity{options.validity_rays, 0.5, options.validity_skips_unreachable};
   const int K = options.supersample;
   Rng jitter(options.seed, std::uint64_t(texel));
   bool any = false;
@@ -83,7 +83,8 @@ bool texel_points(const BakeScene& scene, const TexelCover& cover, const BakeOpt
     const SurfacePoint sp = surface_point(scene.geometry, cover, texel, uv, scene.trace->ray_offset());
     const std::uint64_t key = std::uint64_t(texel) * kKeysPerTexel + sub;
     if (sp.triangle < 0 ||
-        !is_valid_point(*scene.trace, scene.geometry, sp, validity, options.seed, key, stats.rays_validity)) {
+        !is_valid_point(*scene.trace, scene.geometry, scene.back_faces, sp, validity, options.seed, key,
+                        stats.rays_validity)) {
       return;
     }
     out.points.push_back(sp);
@@ -186,6 +187,7 @@ BakeScene prepare(const lm::scene::Scene& scene, const std::string& path) {
   out.geometry = flatten_scene(scene, path);
   out.lights = collect_lights(scene, out.geometry);
   out.trace = lm::trace::make_trace_scene(out.geometry);
+  out.back_faces = BackFaceReach(out.geometry, out.trace->ray_offset());
   return out;
 }
 

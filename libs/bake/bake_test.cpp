@@ -57,12 +57,21 @@ TEST(Bake, HiddenTexelTestsEachPositionOnce) {
   scene.lights.push_back(light);
   BakeOptions options;
   options.resolution = 8;
-  const BakeResult r = bake(prepare(scene, "t"), options, "t");
+  options.validity_skips_unreachable = false;  // the rule's own arithmetic
+  const BakeScene prepared = prepare(scene, "t");
+  const BakeResult r = bake(prepared, options, "t");
   EXPECT_EQ(r.stats.texels_covered, 64u);
   EXPECT_EQ(r.stats.texels_invalid, 64u);
   EXPECT_EQ(r.stats.rays_validity, 64u * 9u * 9u);
   EXPECT_EQ(r.stats.rays_shadow, 0u);
   EXPECT_EQ(*std::max_element(r.lightmap.channels[0].texels.begin(), r.lightmap.channels[0].texels.end()), 0.0f);
+  // Every position lies inside the box with nothing above it but the box:
+  // BackFaceReach knows each ray would hit a back face, and traces none.
+  options.validity_skips_unreachable = true;
+  const BakeResult known = bake(prepared, options, "t");
+  EXPECT_EQ(known.stats.texels_invalid, 64u);
+  EXPECT_EQ(known.stats.rays_validity, 0u);
+  EXPECT_TRUE(same_bytes(known.lightmap, r.lightmap));
 }
 
 TEST(Bake, OneAndTwoThreadsGiveTheSameBytesForEveryEffect) {

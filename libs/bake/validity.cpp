@@ -1,8 +1,14 @@
 #include "bake/validity.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <functional>
 #include <limits>
+#include <numeric>
+#include <tuple>
+#include <unordered_map>
 #include <vector>
 
 #include "bake/sampling.h"
@@ -23,12 +29,188 @@ const std::vector<Vector3d>& local_directions(int count) {
   return directions;
 }
 
+// A directed edge by its corners' positions (meshes split vertices at
+// seams, so indices would not meet).
+using Edge = std::array<double, 6>;
+
+struct EdgeHash {
+  std::size_t operator()(const Edge& e) const {
+    std::size_t h = 0;
+    for (double x : e) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      h = h * 0x100000001b3ull ^ std::hash<std::uint64_t>()(bits);
+    }
+    return h;
+  }
+};
+
+Edge edge(const Geometry& g, int t, int i) {
+  const Vector3d& a = g.P[std::size_t(g.F[std::size_t(t)][i])];
+  const Vector3d& b = g.P[std::size_t(g.F[std::size_t(t)][(i + 1) % 3])];
+  return {a.x(), a.y(), a.z(), b.x(), b.y(), b.z()};
+}
+
+Edge reversed(const Edge& e) { return {e[3], e[4], e[5], e[0], e[1], e[2]}; }
+
+int find_root(std::vector<int>& parent, int t) {
+  while (parent[std::size_t(t)] != t) t = parent[std::size_t(t)] = parent[std::size_t(parent[std::size_t(t)])];
+  return t;
+}
+
+// The mesh components (triangles joined across shared edges), each with
+// whether it is a closed solid: every directed edge used exactly once and
+// its reverse once, and a volume above 1e-6 of its bounding box's cube (a
+// sheet of two faces back to back encloses nothing). Indexed by root triangle.
+struct Components {
+  std::vector<int> root;          ///< #F the component's root triangle
+  std::vector<char> solid;        ///< by root
+  std::vector<Vector3d> lower, upper;  ///< by root: bounding box, metres
+};
+
+Components components(const Geometry& g) {
+  const auto n = std::size_t(g.triangle_count());
+  std::unordered_map<Edge, int, EdgeHash> uses;
+  std::unordered_map<Edge, int, EdgeHash> first_owner;  // by the undirected edge's smaller direction
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int t = 0; t < int(n); ++t) {
+    for (int i = 0; i < 3; ++i) {
+      const Edge e = edge(g, t, i);
+      ++uses[e];
+      const auto owner = first_owner.emplace(std::min(e, reversed(e)), t);
+      if (!owner.second) parent[std::size_t(find_root(parent, t))] = find_root(parent, owner.first->second);
+    }
+  }
+  Components c;
+  c.solid.assign(n, 1);
+  c.lower.assign(n, Vector3d::Constant(INFINITY));
+  c.upper.assign(n, Vector3d::Constant(-INFINITY));
+  std::vector<double> volume(n, 0.0);
+  for (int t = 0; t < int(n); ++t) c.root.push_back(find_root(parent, t));
+  for (std::size_t t = 0; t < n; ++t) {
+    const auto r = std::size_t(c.root[t]);
+    for (int i = 0; i < 3; ++i) {
+      const Edge e = edge(g, int(t), i);
+      const auto back = uses.find(reversed(e));
+      if (uses[e] != 1 || back == uses.end() || back->second != 1) c.solid[r] = 0;
+    }
+    const Vector3d& o = g.P[std::size_t(g.F[r][0])];  // a corner of the component: small numbers
+    const Vector3d a = g.P[std::size_t(g.F[t][0])] - o, b = g.P[std::size_t(g.F[t][1])] - o,
+                   d = g.P[std::size_t(g.F[t][2])] - o;
+    volume[r] += a.dot(b.cross(d)) / 6.0;
+    for (const Vector3d& v : {a, b, d}) {
+      c.lower[r] = c.lower[r].cwiseMin(v + o);
+      c.upper[r] = c.upper[r].cwiseMax(v + o);
+    }
+  }
+  for (std::size_t r = 0; r < n; ++r) {
+    const double size = (c.upper[r] - c.lower[r]).norm();
+    c.solid[r] = c.solid[r] && volume[r] > 1e-6 * size * size * size;
+  }
+  return c;
+}
+
 }  // namespace
 
-bool is_valid_point(const lm::trace::TraceScene& scene, const Geometry& geometry, const SurfacePoint& point,
-                    const ValidityOptions& options, std::uint64_t seed, std::uint64_t key,
-                    std::uint64_t& rays_traced) {
+namespace {
+
+using PlaneKey = std::tuple<double, double, double, double>;  // normal, offset: sortable
+
+void sort_unique(std::vector<PlaneKey>& planes) {
+  std::sort(planes.begin(), planes.end());
+  planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
+}
+
+PlaneKey plane_of(const Geometry& g, std::size_t t) {
+  const Vector3d& n = g.face_normal[t];
+  return {n.x(), n.y(), n.z(), n.dot(g.P[std::size_t(g.F[t][0])])};
+}
+
+bool boxes_overlap(const Vector3d& lo0, const Vector3d& hi0, const Vector3d& lo1, const Vector3d& hi1, double margin) {
+  return (lo0.array() <= hi1.array() + margin).all() && (lo1.array() <= hi0.array() + margin).all();
+}
+
+}  // namespace
+
+BackFaceReach::BackFaceReach(const Geometry& g, double ray_offset) : margin_(0.5 * ray_offset) {
+  const Components c = components(g);
+  const auto n = std::size_t(g.triangle_count());
+  std::vector<PlaneKey> open;
+  std::vector<std::vector<PlaneKey>> faces(n);  // by root
+  std::vector<char> one_sided(n, 1);         // by root
+  for (std::size_t t = 0; t < n; ++t) {
+    const auto r = std::size_t(c.root[t]);
+    if (c.solid[r]) {
+      faces[r].push_back(plane_of(g, t));
+      one_sided[r] = one_sided[r] && !g.double_sided[t] && !g.face_normal[t].isZero();
+    } else if (!g.double_sided[t] && !g.face_normal[t].isZero()) {  // else never a back face, or never hit
+      open.push_back(plane_of(g, t));
+    }
+  }
+  sort_unique(open);
+  for (const PlaneKey& p : open) planes_.push_back({{std::get<0>(p), std::get<1>(p), std::get<2>(p)}, std::get<3>(p)});
+  for (std::size_t r = 0; r < n; ++r) {
+    if (!c.solid[r] || c.root[r] != int(r)) continue;
+    Solid s{int(r), c.lower[r], c.upper[r], {}, {}, false};
+    sort_unique(faces[r]);
+    if (one_sided[r] && faces[r].size() <= kMostPlanes) {
+      for (const PlaneKey& p : faces[r]) s.faces.push_back({{std::get<0>(p), std::get<1>(p), std::get<2>(p)}, std::get<3>(p)});
+    }
+    solids_.push_back(s);
+  }
+  everywhere_ = planes_.size() > kMostPlanes || solids_.size() > kMostBoxes;
+  if (everywhere_) return;
+  for (Solid& s : solids_) s.others_known = !s.faces.empty();
+  for (std::size_t t = 0; t < n; ++t) {
+    const std::array<Vector3d, 3> v{g.P[std::size_t(g.F[t][0])], g.P[std::size_t(g.F[t][1])],
+                                    g.P[std::size_t(g.F[t][2])]};
+    const Vector3d lo = v[0].cwiseMin(v[1]).cwiseMin(v[2]), hi = v[0].cwiseMax(v[1]).cwiseMax(v[2]);
+    for (Solid& s : solids_) {
+      if (!s.others_known || !boxes_overlap(lo, hi, s.lower, s.upper, margin_)) continue;
+      if (c.root[t] == s.root) continue;
+      s.others.push_back(v);
+      if (s.others.size() > kMostPlanes) s.others_known = false;
+    }
+  }
+}
+
+bool BackFaceReach::is_possible_from(const Vector3d& origin) const {
+  if (everywhere_) return true;
+  for (const Plane& p : planes_) {
+    if (p.normal.dot(origin) - p.offset < margin_) return true;
+  }
+  for (const Solid& s : solids_) {
+    if ((origin.array() > s.lower.array() - margin_).all() && (origin.array() < s.upper.array() + margin_).all()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool BackFaceReach::is_certain_from(const Vector3d& origin, const Vector3d& ng) const {
+  if (everywhere_) return false;
+  for (const Solid& s : solids_) {
+    if (!s.others_known) continue;
+    const bool inside = std::all_of(s.faces.begin(), s.faces.end(),
+                                    [&](const Plane& p) { return p.normal.dot(origin) - p.offset < -margin_; });
+    const bool nothing_above = std::all_of(s.others.begin(), s.others.end(), [&](const std::array<Vector3d, 3>& v) {
+      return std::all_of(v.begin(), v.end(), [&](const Vector3d& x) { return ng.dot(x - origin) < -margin_; });
+    });
+    if (inside && nothing_above) return true;
+  }
+  return false;
+}
+
+bool is_valid_point(const lm::trace::TraceScene& scene, const Geometry& geometry, const BackFaceReach& reach,
+                    const SurfacePoint& point, const ValidityOptions& options, std::uint64_t seed,
+                    std::uint64_t key, std::uint64_t& rays_traced) {
   if (options.rays <= 0) return true;
+  // Every direction leaves on the side of ng, so all rays share one origin.
+  const Vector3d origin = point.p + scene.ray_offset() * point.ng;
+  if (options.skip_unreachable && !reach.is_possible_from(origin)) return true;
+  const int limit = int(options.backface_fraction * options.rays);
+  if (options.skip_unreachable && reach.is_certain_from(origin, point.ng)) return options.rays <= limit;
   Rng rng(seed ^ 0x76616c6964ull, key);  // its own stream: validity never shifts the lighting samples
   const double angle = 2.0 * M_PI * rng.uniform();
   const double c = std::cos(angle), s = std::sin(angle);
@@ -36,10 +218,7 @@ bool is_valid_point(const lm::trace::TraceScene& scene, const Geometry& geometry
   orthonormal_basis(point.ng, t, b);
   const Vector3d tu = c * t + s * b, bu = -s * t + c * b;
   const std::vector<Vector3d>& local = local_directions(options.rays);
-  // Every direction leaves on the side of ng, so all rays share one origin.
-  const Vector3d origin = point.p + scene.ray_offset() * point.ng;
   thread_local std::vector<lm::trace::HitRay> rays(64);  // scratch: no allocation per point
-  const int limit = int(options.backface_fraction * options.rays);
   int back = 0;
   // Batches sized so that a batch without back faces decides "valid":
   // after n rays with no back face, the rest cannot exceed the limit.

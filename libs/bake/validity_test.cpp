@@ -158,9 +158,97 @@ TEST(Validity, PointUnderABoxIsInvalidAndPointBesideItValid) {
   SurfacePoint under, beside;
   under.p = {0.1, 0.2, 0};
   beside.p = {0.6, 0.2, 0};
-  EXPECT_FALSE(is_valid_point(*prepared.trace, prepared.geometry, under, {}, 0, 1, rays));
-  EXPECT_TRUE(is_valid_point(*prepared.trace, prepared.geometry, beside, {}, 0, 2, rays));
+  ValidityOptions traced;
+  traced.skip_unreachable = false;
+  EXPECT_FALSE(is_valid_point(*prepared.trace, prepared.geometry, prepared.back_faces, under, traced, 0, 1, rays));
+  EXPECT_TRUE(is_valid_point(*prepared.trace, prepared.geometry, prepared.back_faces, beside, traced, 0, 2, rays));
   EXPECT_GT(rays, 0u);
+  // The same answers without a ray: under the box every ray must hit its
+  // inside; beside it none can hit a back face (the box is closed).
+  rays = 0;
+  EXPECT_FALSE(is_valid_point(*prepared.trace, prepared.geometry, prepared.back_faces, under, {}, 0, 1, rays));
+  EXPECT_TRUE(is_valid_point(*prepared.trace, prepared.geometry, prepared.back_faces, beside, {}, 0, 2, rays));
+  EXPECT_EQ(rays, 0u);
+}
+
+BakeResult bake_scene(const lm::scene::Scene& scene, bool skip_unreachable) {
+  BakeOptions options;
+  options.resolution = BoxOnFloor::kRes;
+  options.supersample = 2;
+  options.validity_skips_unreachable = skip_unreachable;
+  return bake(prepare(scene, "t"), options, "t");
+}
+
+bool same_texels(const Image& a, const Image& b) {
+  for (std::size_t c = 0; c < a.channels.size(); ++c) {
+    if (a.channels[c].texels != b.channels[c].texels) return false;
+  }
+  return true;
+}
+
+// Drops the two triangles of a box's face whose outward normal is -z (its bottom).
+void open_bottom(lm::scene::Mesh& box) {
+  std::vector<Eigen::Vector3i> kept;
+  for (Eigen::Index f = 0; f < box.F.rows(); ++f) {
+    const Vector3d a = box.V.row(box.F(f, 0)), b = box.V.row(box.F(f, 1)), c = box.V.row(box.F(f, 2));
+    if ((b - a).cross(c - a).z() >= 0) kept.push_back(box.F.row(f));
+  }
+  box.F.resize(Eigen::Index(kept.size()), 3);
+  for (std::size_t f = 0; f < kept.size(); ++f) box.F.row(Eigen::Index(f)) = kept[f].transpose();
+}
+
+TEST(Validity, ShortcutsGiveTheSameTexelsAsTracingEveryRay) {
+  // A closed box on a floor (most points skip: nothing can show them a back
+  // face, or every ray must hit the box's inside), the same turned by 20°,
+  // the box open at the bottom and raised by 5 cm (not a closed solid: the
+  // floor under it sees the box's inside through the hole, from outside
+  // the box's bounds), the box facing inward (negative volume: not a solid)
+  // and the closed box with a double-sided shelf inside it, 2 cm above the
+  // floor, that the floor under it sees in most directions (not a back face,
+  // so that floor is valid although inside the box).
+  BoxOnFloor closed(1.0), open(1.0), inward(1.0), shelf(1.0);
+  test::add_quad(shelf.scene, -0.45, 0.45, -0.45, 0.45, 0.02,
+                 test::add_material(shelf.scene, Vector3d(0.5, 0.5, 0.5), Vector3d::Zero(), true), false);
+  open_bottom(open.scene.meshes.back());
+  open.scene.meshes.back().V.col(2).array() += 0.05;
+  inward.scene.meshes.pop_back();
+  test::add_box(inward.scene, Vector3d(-0.5, -0.5, 0), Vector3d(0.5, 0.5, 0.5), 0, true, false);
+  const TurnedBoxOnFloor turned(20);
+  std::uint64_t rays_closed = 0, rays_closed_all = 0;
+  for (const lm::scene::Scene* scene :
+       std::initializer_list<const lm::scene::Scene*>{&closed.scene, &turned.scene, &open.scene, &inward.scene,
+                                                      &shelf.scene}) {
+    const BakeResult all = bake_scene(*scene, false), skipped = bake_scene(*scene, true);
+    EXPECT_TRUE(same_texels(skipped.lightmap, all.lightmap));
+    EXPECT_EQ(skipped.stats.texels_invalid, all.stats.texels_invalid);
+    EXPECT_LE(skipped.stats.rays_validity, all.stats.rays_validity);
+    if (scene == &open.scene) {
+      EXPECT_GT(all.stats.texels_invalid, 100u);  // the floor under it does see the inside
+    }
+    if (scene == &shelf.scene) {
+      EXPECT_LT(all.stats.texels_invalid, 100u);  // it does not
+    }
+    if (scene == &closed.scene) {
+      rays_closed = skipped.stats.rays_validity;
+      rays_closed_all = all.stats.rays_validity;
+    }
+  }
+  // Left to trace on the closed box: its bottom face (under the floor) and
+  // points within half a ray offset of a wall.
+  EXPECT_LT(rays_closed * 20, rays_closed_all);
+}
+
+TEST(Validity, OpenFloorUnderALightTakesNoValidityRays) {
+  lm::scene::Scene scene;
+  test::add_plane(scene, 2.0, 0.0, test::add_material(scene, Vector3d(0.5, 0.5, 0.5)));
+  lm::scene::PunctualLight light;
+  light.position = {0, 0, 1};
+  light.intensity = 10;
+  scene.lights.push_back(light);
+  const BakeResult all = bake_scene(scene, false), skipped = bake_scene(scene, true);
+  EXPECT_GT(all.stats.rays_validity, 0u);
+  EXPECT_EQ(skipped.stats.rays_validity, 0u);
+  EXPECT_TRUE(same_texels(skipped.lightmap, all.lightmap));
 }
 
 }  // namespace
