@@ -164,26 +164,90 @@ struct LightFrame {
   }
 };
 
-// Sample `bits` of the (0,2) sequence shifted by a point's (sx, sy): the
-// light picked in proportion to power (the first coordinate rescaled for
-// reuse, so stratification carries over) and the offset d from the point's
-// front ray origin to a uniform point of that light.
+// One formula for both paths, one sample per lane: V is float (one sample)
+// or, with SSE2, Lanes (four in a register). The same IEEE operations in the
+// same order in both, so that a sample's ray and estimate carry the same
+// bits whichever path takes it.
+inline float min_of(float a, float b) { return std::min(a, b); }
+inline float sqrt_of(float a) { return std::sqrt(a); }
+
+// x·y as x0·y0 + (x1·y1 + x2·y2) (the order of Eigen's unrolled Vector3f reduction).
+template <typename V>
+inline V dot3(const V* x, const V* y) {
+  return x[0] * y[0] + (x[1] * y[1] + x[2] * y[2]);
+}
+
+constexpr float kBelowOne = 1.0f - 0x1.0p-24f;
+
+// A sample coordinate: 24 bits of the shifted (0,2) bits, exact in float, in [0, 1).
+inline float unit_float(std::uint32_t bits, std::uint32_t shift) { return float((bits ^ shift) >> 8) * 0x1.0p-24f; }
+
+// The fields of a sample's light as seen from its point.
+template <typename V>
+struct SampleLight {
+  V low, inverse_probability;  ///< the picker's interval start, 1 / its width
+  V to_p0[3], e1[3], e2[3];    ///< first vertex − front ray origin; edges
+};
+
+// The offset d from the point's front ray origin to a uniform point of the
+// light at (ux, uy), the first coordinate rescaled from the picker's
+// interval (reused, so stratification carries over).
+template <typename V>
+inline void light_point_offset(const SampleLight<V>& l, V ux, V uy, V* d) {
+  const V r = sqrt_of(min_of((ux - l.low) * l.inverse_probability, V(kBelowOne)));
+  const V a = r * (V(1.0f) - uy), b = r * uy;  // barycentrics: uniform on the triangle
+  for (int c = 0; c < 3; ++c) d[c] = l.to_p0[c] + a * l.e1[c] + b * l.e2[c];
+}
+
+// The float part of the estimate f, from w = d + lift (from the point
+// itself): cosθ·|w|, −cosθ′·|w| and |w|².
+template <typename V>
+struct EstimateTerms {
+  V cos_receiver, dot_emitter, r2;
+};
+
+template <typename V>
+inline EstimateTerms<V> estimate_terms(const V* n, const V* light_normal, const V* lift, const V* d) {
+  const V w[3] = {d[0] + lift[0], d[1] + lift[1], d[2] + lift[2]};
+  return {dot3(n, w), dot3(light_normal, w), dot3(w, w)};
+}
+
+// The unshadowed estimate f = L·cosθ·cosθ′·A / r⁴ / probability (per channel;
+// w unnormalised, hence r⁴), in double from one sample's float terms.
+inline Vector3d estimate(const AreaLight& light, double probability, float cos_receiver, float dot_emitter,
+                         float r2) {
+  const double c_r = double(cos_receiver), c_e = -double(dot_emitter);
+  if (!(c_r > 0 && c_e > 0)) return Vector3d::Zero();
+  const double r2d = double(r2);
+  return light.radiance * (c_r * c_e * light.area / (r2d * r2d * probability));
+}
+
+inline void put3(const Eigen::Vector3f& v, float* out) {
+  out[0] = v.x();
+  out[1] = v.y();
+  out[2] = v.z();
+}
+
+// Sample `bits` of the (0,2) sequence shifted by a point's (sx, sy), one at
+// a time: the light picked in proportion to power (binary search) and the
+// offset d from the point's front ray origin to a uniform point of it.
 struct FrameSample {
   std::size_t light;
   Eigen::Vector3f d;
 };
 
-constexpr float kBelowOne = 1.0f - 0x1.0p-24f;
-
 inline FrameSample frame_sample(const LightFrame& frame, std::size_t j, Bits02 bits, std::uint32_t sx,
                                 std::uint32_t sy) {
-  float ux = float((bits.x ^ sx) >> 8) * 0x1.0p-24f;  // 24 bits: exact in float, in [0, 1)
-  const float uy = float((bits.y ^ sy) >> 8) * 0x1.0p-24f;
+  const float ux = unit_float(bits.x, sx), uy = unit_float(bits.y, sy);
   const auto k = std::size_t(std::upper_bound(frame.cdf.begin(), frame.cdf.end() - 1, ux) - frame.cdf.begin());
   const FrameLight& light = frame.lights[k];
-  ux = std::min((ux - light.low) * light.inverse_probability, kBelowOne);
-  const float r = std::sqrt(ux);  // uniform on the triangle: barycentrics (r(1 − uy), r·uy)
-  return {k, frame.seen_light(j, k).to_p0 + (r * (1.0f - uy)) * light.e1 + (r * uy) * light.e2};
+  SampleLight<float> l{light.low, light.inverse_probability, {}, {}, {}};
+  put3(frame.seen_light(j, k).to_p0, l.to_p0);
+  put3(light.e1, l.e1);
+  put3(light.e2, l.e2);
+  FrameSample sample{k, {}};
+  light_point_offset(l, ux, uy, sample.d.data());
+  return sample;
 }
 
 // The shadow ray of sample `s` of point j, its direction left unnormalised
@@ -209,16 +273,16 @@ inline bool frame_shadow_ray(const LightFrame& frame, std::size_t j, const Frame
   return point.n.dot(w) > 0.0f && -normal.dot(w) > 0.0f;
 }
 
-// The unshadowed estimate f = L·cosθ·cosθ′·A / r⁴ / probability of sample
-// `s` of point j (per channel; w unnormalised, hence r⁴).
+// The unshadowed estimate f of sample `s` of point j.
 Vector3d frame_estimate(const LightSet& lights, const LightFrame& frame, std::size_t j, const FrameSample& s) {
   const FrameLight& l = frame.lights[s.light];
-  const Eigen::Vector3f w = s.d + frame.points[j].lift;
-  const double cos_receiver = double(frame.points[j].n.dot(w)), cos_emitter = -double(l.normal.dot(w));
-  if (!(cos_receiver > 0 && cos_emitter > 0)) return Vector3d::Zero();
-  const double r2 = double(w.squaredNorm());
-  const AreaLight& light = lights.area[std::size_t(l.index)];
-  return light.radiance * (cos_receiver * cos_emitter * light.area / (r2 * r2 * l.probability));
+  const FramePoint& point = frame.points[j];
+  float n[3], normal[3], lift[3];
+  put3(point.n, n);
+  put3(l.normal, normal);
+  put3(point.lift, lift);
+  const EstimateTerms<float> t = estimate_terms<float>(n, normal, lift, s.d.data());
+  return estimate(lights.area[std::size_t(l.index)], l.probability, t.cos_receiver, t.dot_emitter, t.r2);
 }
 
 // The shadow rays of one pass over area-light samples [first, last): per
@@ -256,15 +320,26 @@ struct AreaPass {
 };
 
 // Four samples of one point in one SSE2 register each, for a point that
-// sees every light uniformly (a lit floor under an emitter): frame_sample's
-// arithmetic in the same order (IEEE sqrt, min and products lane by lane),
-// so the rays carry the same bits as one by one. The baseline ISA has no
-// gathers: each lane's light is selected by comparing its coordinate with
-// the picker's bounds, light after light (as upper_bound: the last light
-// whose interval starts at or below it), hence only for a few lights.
+// sees every light uniformly (a lit floor under an emitter), through the
+// same light_point_offset and estimate_terms as one sample at a time. The
+// baseline ISA has no gathers: each lane's light is selected by comparing
+// its coordinate with the picker's bounds, light after light (as
+// upper_bound: the last light whose interval starts at or below it), hence
+// only for a few lights.
 constexpr std::size_t kMostLaneLights = 4;
 #if defined(__SSE2__)
 constexpr std::size_t kLanes = 4;
+
+struct Lanes {
+  __m128 v;
+  Lanes(__m128 x) : v(x) {}              // NOLINT(google-explicit-constructor): a register is four lanes
+  Lanes(float x) : v(_mm_set1_ps(x)) {}  // NOLINT(google-explicit-constructor): a constant in every lane
+};
+inline Lanes operator+(Lanes a, Lanes b) { return _mm_add_ps(a.v, b.v); }
+inline Lanes operator-(Lanes a, Lanes b) { return _mm_sub_ps(a.v, b.v); }
+inline Lanes operator*(Lanes a, Lanes b) { return _mm_mul_ps(a.v, b.v); }
+inline Lanes min_of(Lanes a, Lanes b) { return _mm_min_ps(a.v, b.v); }
+inline Lanes sqrt_of(Lanes a) { return _mm_sqrt_ps(a.v); }
 
 // The lights of point j broadcast to every lane, for selecting each lane's
 // by bits: light 0's fields, then per later light the XOR of its fields with
@@ -298,13 +373,14 @@ struct LaneLights {
 
 // Per lane, field f of its light; `reaches[k]`: the lanes whose coordinate reaches light k.
 template <std::size_t L>
-inline __m128 select(const LaneLights& lights, const __m128* reaches, Field f) {
+inline Lanes select(const LaneLights& lights, const __m128* reaches, int f) {
   __m128 value = lights.change[0][f];
   for (std::size_t k = 1; k < L; ++k) value = _mm_xor_ps(value, _mm_and_ps(reaches[k], lights.change[k][f]));
   return value;
 }
 
-inline __m128 unit_floats(const std::uint32_t* bits, std::uint32_t shift) {
+// unit_float of four consecutive samples.
+inline Lanes unit_floats(const std::uint32_t* bits, std::uint32_t shift) {
   const __m128i shifted = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(bits)),
                                         _mm_set1_epi32(int(shift)));
   return _mm_mul_ps(_mm_cvtepi32_ps(_mm_srli_epi32(shifted, 8)), _mm_set1_ps(0x1.0p-24f));
@@ -314,18 +390,13 @@ inline __m128 unit_floats(const std::uint32_t* bits, std::uint32_t shift) {
 // lane reaches and the offsets d from the front ray origin to their light points.
 template <std::size_t L>
 void lane_offsets(const LaneLights& lights, const AreaPass& pass, std::size_t s, const Visibility& v,
-                  __m128* reaches, __m128* d) {
-  const __m128 ux = unit_floats(&pass.bits_x[s], v.shift_x), uy = unit_floats(&pass.bits_y[s], v.shift_y);
-  for (std::size_t k = 1; k < L; ++k) reaches[k] = _mm_cmpge_ps(ux, lights.bound[k]);
-  const __m128 scaled =
-      _mm_mul_ps(_mm_sub_ps(ux, select<L>(lights, reaches, kLow)), select<L>(lights, reaches, kInverse));
-  const __m128 r = _mm_sqrt_ps(_mm_min_ps(scaled, _mm_set1_ps(kBelowOne)));
-  const __m128 a = _mm_mul_ps(r, _mm_sub_ps(_mm_set1_ps(1.0f), uy)), b = _mm_mul_ps(r, uy);
-  for (int c = 0; c < 3; ++c) {
-    const __m128 p = select<L>(lights, reaches, Field(kPx + c)), e1 = select<L>(lights, reaches, Field(kAx + c)),
-                 e2 = select<L>(lights, reaches, Field(kBx + c));
-    d[c] = _mm_add_ps(_mm_add_ps(p, _mm_mul_ps(a, e1)), _mm_mul_ps(b, e2));
-  }
+                  __m128* reaches, Lanes* d) {
+  const Lanes ux = unit_floats(&pass.bits_x[s], v.shift_x), uy = unit_floats(&pass.bits_y[s], v.shift_y);
+  for (std::size_t k = 1; k < L; ++k) reaches[k] = _mm_cmpge_ps(ux.v, lights.bound[k]);
+  const auto field = [&](int f) { return select<L>(lights, reaches, f); };
+  const SampleLight<Lanes> l{field(kLow), field(kInverse), {field(kPx), field(kPy), field(kPz)},
+                             {field(kAx), field(kAy), field(kAz)}, {field(kBx), field(kBy), field(kBz)}};
+  light_point_offset(l, ux, uy, d);
 }
 
 // The same samples' rays to `rays` (Embree's layout: (origin, tnear = 0),
@@ -333,28 +404,24 @@ void lane_offsets(const LaneLights& lights, const AreaPass& pass, std::size_t s,
 template <std::size_t L>
 void lane_rays(const LaneLights& lights, __m128 origin, const AreaPass& pass, std::size_t s, const Visibility& v,
                OcclusionRay* rays) {
-  __m128 reaches[L], d[4];
+  __m128 reaches[L];
+  Lanes d[3] = {0.0f, 0.0f, 0.0f};
   lane_offsets<L>(lights, pass, s, v, reaches, d);
-  d[3] = _mm_setzero_ps();
-  __m128 end[4] = {select<L>(lights, reaches, kTfar), _mm_castsi128_ps(_mm_set1_epi32(-1)), _mm_setzero_ps(),
+  __m128 direction[4] = {d[0].v, d[1].v, d[2].v, _mm_setzero_ps()};
+  __m128 end[4] = {select<L>(lights, reaches, kTfar).v, _mm_castsi128_ps(_mm_set1_epi32(-1)), _mm_setzero_ps(),
                    _mm_setzero_ps()};
-  _MM_TRANSPOSE4_PS(d[0], d[1], d[2], d[3]);
+  _MM_TRANSPOSE4_PS(direction[0], direction[1], direction[2], direction[3]);
   _MM_TRANSPOSE4_PS(end[0], end[1], end[2], end[3]);
   static_assert(sizeof(OcclusionRay) == 12 * sizeof(float), "OcclusionRay is three SSE registers");
   for (std::size_t l = 0; l < kLanes; ++l) {
     float* ray = reinterpret_cast<float*>(rays + l);
     _mm_storeu_ps(ray, origin);
-    _mm_storeu_ps(ray + 4, d[l]);
+    _mm_storeu_ps(ray + 4, direction[l]);
     _mm_storeu_ps(ray + 8, end[l]);
   }
 }
 
-// x·y in the order of Eigen's unrolled Vector3f reduction (halves): x0 y0 + (x1 y1 + x2 y2).
-inline __m128 dot3(const __m128* x, const __m128* y) {
-  return _mm_add_ps(_mm_mul_ps(x[0], y[0]), _mm_add_ps(_mm_mul_ps(x[1], y[1]), _mm_mul_ps(x[2], y[2])));
-}
-
-// Adds frame_estimate's f of the samples of every whole group of kLanes to the
+// Adds the estimates f of the samples of every whole group of kLanes to the
 // sums of penumbra point j (rays [first, first + samples), one per sample);
 // the float part in lanes, the double part lane by lane in sample order.
 // Returns the first ray left.
@@ -363,32 +430,28 @@ std::size_t add_lane_estimates(const LightSet& set, const LightFrame& frame, std
                                std::size_t first, Visibility& v) {
   const LaneLights lights(frame, j);
   const FramePoint& point = frame.points[j];
-  const __m128 lift[3] = {_mm_set1_ps(point.lift.x()), _mm_set1_ps(point.lift.y()), _mm_set1_ps(point.lift.z())};
-  const __m128 n[3] = {_mm_set1_ps(point.n.x()), _mm_set1_ps(point.n.y()), _mm_set1_ps(point.n.z())};
+  const Lanes lift[3] = {point.lift.x(), point.lift.y(), point.lift.z()};
+  const Lanes n[3] = {point.n.x(), point.n.y(), point.n.z()};
   std::size_t s = 0;
   for (; s + kLanes <= pass.samples(); s += kLanes) {
-    __m128 reaches[L], d[3], normal[3];
+    __m128 reaches[L];
+    Lanes d[3] = {0.0f, 0.0f, 0.0f};
     lane_offsets<L>(lights, pass, s, v, reaches, d);
-    for (int c = 0; c < 3; ++c) {
-      d[c] = _mm_add_ps(d[c], lift[c]);  // w, from the point itself
-      normal[c] = select<L>(lights, reaches, Field(kNx + c));
-    }
-    alignas(16) float cos_receiver[kLanes], cos_emitter[kLanes], r2[kLanes];
-    _mm_store_ps(cos_receiver, dot3(n, d));
-    _mm_store_ps(cos_emitter, dot3(normal, d));
-    _mm_store_ps(r2, dot3(d, d));
+    const Lanes normal[3] = {select<L>(lights, reaches, kNx), select<L>(lights, reaches, kNy),
+                             select<L>(lights, reaches, kNz)};
+    const EstimateTerms<Lanes> t = estimate_terms<Lanes>(n, normal, lift, d);
+    alignas(16) float cos_receiver[kLanes], dot_emitter[kLanes], r2[kLanes];
+    _mm_store_ps(cos_receiver, t.cos_receiver.v);
+    _mm_store_ps(dot_emitter, t.dot_emitter.v);
+    _mm_store_ps(r2, t.r2.v);
     int light_bits[L] = {};
     for (std::size_t k = 1; k < L; ++k) light_bits[k] = _mm_movemask_ps(reaches[k]);
     for (std::size_t l = 0; l < kLanes; ++l) {
       std::size_t k = 0;
       while (k + 1 < L && (light_bits[k + 1] >> l & 1)) ++k;
-      const double c_r = double(cos_receiver[l]), c_e = -double(cos_emitter[l]);
-      Vector3d f = Vector3d::Zero();
-      if (c_r > 0 && c_e > 0) {
-        const AreaLight& light = set.area[std::size_t(frame.lights[k].index)];
-        const double r2d = double(r2[l]);
-        f = light.radiance * (c_r * c_e * light.area / (r2d * r2d * frame.lights[k].probability));
-      }
+      const FrameLight& light = frame.lights[k];
+      const Vector3d f = estimate(set.area[std::size_t(light.index)], light.probability, cos_receiver[l],
+                                  dot_emitter[l], r2[l]);
       v.sum_f += f;
       if (!lm::trace::is_blocked(pass.rays[first + s + l])) v.sum_fv += f;
     }
@@ -443,7 +506,6 @@ std::size_t add_uniform_estimates(const LightSet&, const LightFrame&, std::size_
   return first;
 }
 #endif
-
 // Builds the shadow rays of the pass for the points `which`: one per sample
 // whose light point and receiver face each other (written at every sample,
 // kept by advancing only then, so the loop does not branch on it).
