@@ -152,7 +152,7 @@ BackFaceReach::BackFaceReach(const Geometry& g, double ray_offset) : margin_(0.5
   for (const PlaneKey& p : open) planes_.push_back({{std::get<0>(p), std::get<1>(p), std::get<2>(p)}, std::get<3>(p)});
   for (std::size_t r = 0; r < n; ++r) {
     if (!c.solid[r] || c.root[r] != int(r)) continue;
-    Solid s{int(r), c.lower[r], c.upper[r], {}, {}, false};
+    Solid s{int(r), c.lower[r], c.upper[r], {}};
     sort_unique(faces[r]);
     if (one_sided[r] && faces[r].size() <= kMostPlanes) {
       for (const PlaneKey& p : faces[r]) s.faces.push_back({{std::get<0>(p), std::get<1>(p), std::get<2>(p)}, std::get<3>(p)});
@@ -161,16 +161,13 @@ BackFaceReach::BackFaceReach(const Geometry& g, double ray_offset) : margin_(0.5
   }
   everywhere_ = planes_.size() > kMostPlanes || solids_.size() > kMostBoxes;
   if (everywhere_) return;
-  for (Solid& s : solids_) s.others_known = !s.faces.empty();
   for (std::size_t t = 0; t < n; ++t) {
-    const std::array<Vector3d, 3> v{g.P[std::size_t(g.F[t][0])], g.P[std::size_t(g.F[t][1])],
-                                    g.P[std::size_t(g.F[t][2])]};
-    const Vector3d lo = v[0].cwiseMin(v[1]).cwiseMin(v[2]), hi = v[0].cwiseMax(v[1]).cwiseMax(v[2]);
+    const Vector3d &a = g.P[std::size_t(g.F[t][0])], &b = g.P[std::size_t(g.F[t][1])], &d = g.P[std::size_t(g.F[t][2])];
+    const Vector3d lo = a.cwiseMin(b).cwiseMin(d), hi = a.cwiseMax(b).cwiseMax(d);
     for (Solid& s : solids_) {
-      if (!s.others_known || !boxes_overlap(lo, hi, s.lower, s.upper, margin_)) continue;
-      if (c.root[t] == s.root) continue;
-      s.others.push_back(v);
-      if (s.others.size() > kMostPlanes) s.others_known = false;
+      if (s.faces.empty() || c.root[t] == s.root || !boxes_overlap(lo, hi, s.lower, s.upper, margin_)) continue;
+      s.others_lower = s.others_lower.cwiseMin(lo);
+      s.others_upper = s.others_upper.cwiseMax(hi);
     }
   }
 }
@@ -191,13 +188,14 @@ bool BackFaceReach::is_possible_from(const Vector3d& origin) const {
 bool BackFaceReach::is_certain_from(const Vector3d& origin, const Vector3d& ng) const {
   if (everywhere_) return false;
   for (const Solid& s : solids_) {
-    if (!s.others_known) continue;
+    if (s.faces.empty()) continue;
     const bool inside = std::all_of(s.faces.begin(), s.faces.end(),
                                     [&](const Plane& p) { return p.normal.dot(origin) - p.offset < -margin_; });
-    const bool nothing_above = std::all_of(s.others.begin(), s.others.end(), [&](const std::array<Vector3d, 3>& v) {
-      return std::all_of(v.begin(), v.end(), [&](const Vector3d& x) { return ng.dot(x - origin) < -margin_; });
-    });
-    if (inside && nothing_above) return true;
+    if (!inside) continue;
+    if ((s.others_lower.array() > s.others_upper.array()).any()) return true;  // nothing else there
+    // The highest point of the others' box along ng, from its centre and half extent.
+    const Vector3d centre = 0.5 * (s.others_lower + s.others_upper), half = 0.5 * (s.others_upper - s.others_lower);
+    if (ng.dot(centre - origin) + ng.cwiseAbs().dot(half) < -margin_) return true;
   }
   return false;
 }

@@ -10,7 +10,7 @@
 // of Unity's and Bakery's bakers, which fill them from neighbours instead).
 #pragma once
 
-#include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -38,9 +38,9 @@ struct ValidityOptions {
 /// And the converse, where every ray must hit a back face: an origin behind
 /// every face plane of a closed single-sided component lies inside it (in
 /// its kernel), so each ray leaves it through a back face, unless it hits
-/// something inside first; that cannot happen when every other triangle in
-/// the component's box lies below the origin's tangent plane (the floor
-/// under a box), as the rays go above it.
+/// something inside first; that cannot happen when the box of every other
+/// triangle touching the component's box lies below the origin's tangent
+/// plane (the floor under a box), as the rays go above it.
 /// Within half a ray offset of a plane or box counts as behind or inside
 /// (float rounding of vertices and origins is ~100× smaller). Assumes closed
 /// components do not pass through themselves. Too many distinct planes or
@@ -61,11 +61,11 @@ class BackFaceReach {
  private:
   struct Plane { Vector3d normal; double offset; };  // n·x = offset
   struct Solid {
-    int root;  ///< its first triangle
-    Vector3d lower, upper;
-    std::vector<Plane> faces;                 ///< its face planes; empty when unknown (too many, or double-sided faces)
-    std::vector<std::array<Vector3d, 3>> others;  ///< the other triangles in its box
-    bool others_known = false;                ///< false when there are too many to list
+    int root;                  ///< its first triangle
+    Vector3d lower, upper;     ///< its box
+    std::vector<Plane> faces;  ///< its face planes; empty when unknown (too many, or double-sided faces)
+    Vector3d others_lower{Vector3d::Constant(INFINITY)}, others_upper{Vector3d::Constant(-INFINITY)};
+    ///< box of the other triangles touching its box (empty when none)
   };
   std::vector<Plane> planes_;
   std::vector<Solid> solids_;
