@@ -1,7 +1,9 @@
 // Benchmarks of the baker on a floor (4608 triangles) with boxes, lit by a point light
 // (hard shadows) or an emissive quad (soft shadows):
-//   BM_Bake/<scene>/<resolution>/<threads>   bake() time, rays, rays/s
-//   BM_Bare/<scene>/<resolution>/<threads>/<mode>
+//   BM_Bake/<scene>/<resolution>/<threads>/<skip>   bake() time, rays, rays/s;
+//       skip 1 = the validity test skips its rays where BackFaceReach decides
+//       (the default), 0 = every validity ray traced (sessions 3-5)
+//   BM_Bare/<scene>/<resolution>/<threads>/<mode>/<skip>
 //       the rays the same bake traced (logged once, in Embree's layouts),
 //       replayed by a bare Embree loop: mode 0 = rtcOccluded1 per shadow ray,
 //       1 = rtcOccluded1M coherent streams of 64 (as the baker batches them);
@@ -14,6 +16,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -81,24 +84,27 @@ const BakeScene& prepared(bool soft) {
   return *entry;
 }
 
-BakeOptions options_for(int resolution) {
+BakeOptions options_for(int resolution, bool skip_unreachable = true) {
   BakeOptions o;
   o.resolution = resolution;
   o.samples = 64;
+  o.validity_skips_unreachable = skip_unreachable;
   return o;
 }
 
 void BM_Bake(benchmark::State& state) {
   const bool soft = state.range(0) != 0;
-  const BakeOptions options = options_for(int(state.range(1)));
+  const BakeOptions options = options_for(int(state.range(1)), state.range(3) != 0);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(2)));
-  std::uint64_t rays = 0;
+  std::uint64_t rays = 0, validity = 0;
   for (auto _ : state) {
     const auto result = lm::bake::bake(prepared(soft), options, "bench");
     rays += result.stats.rays();
+    validity += result.stats.rays_validity;
     benchmark::DoNotOptimize(result.lightmap.channels[0].texels.data());
   }
   state.counters["rays"] = double(rays) / double(state.iterations());
+  state.counters["validity_rays"] = double(validity) / double(state.iterations());
   state.counters["rays_per_s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
 }
 
@@ -131,15 +137,15 @@ struct BareScene {
   }
 };
 
-const lm::trace::RayLog& logged_rays(bool soft, int resolution) {
-  static std::map<std::pair<bool, int>, std::unique_ptr<lm::trace::RayLog>> cache;
-  auto& entry = cache[{soft, resolution}];
+const lm::trace::RayLog& logged_rays(bool soft, int resolution, bool skip_unreachable) {
+  static std::map<std::tuple<bool, int, bool>, std::unique_ptr<lm::trace::RayLog>> cache;
+  auto& entry = cache[{soft, resolution, skip_unreachable}];
   if (!entry) {
     entry = std::make_unique<lm::trace::RayLog>();
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);  // the bake's own order
     const BakeScene& scene = prepared(soft);
     scene.trace->log_rays(entry.get());
-    lm::bake::bake(scene, options_for(resolution), "bench");
+    lm::bake::bake(scene, options_for(resolution, skip_unreachable), "bench");
     scene.trace->log_rays(nullptr);
   }
   return *entry;
@@ -158,7 +164,7 @@ void BM_Bare(benchmark::State& state) {
   const bool soft = state.range(0) != 0;
   const int resolution = int(state.range(1));
   const bool stream = state.range(3) != 0;
-  const lm::trace::RayLog& log = logged_rays(soft, resolution);
+  const lm::trace::RayLog& log = logged_rays(soft, resolution, state.range(4) != 0);
   const BareScene bare(prepared(soft).geometry);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(2)));
   constexpr std::size_t kChunk = 4096;
@@ -228,7 +234,9 @@ void BM_EarlyExit(benchmark::State& state) {
 void bake_args(benchmark::internal::Benchmark* b) {
   for (int soft : {0, 1}) {
     for (int resolution : {512, 1024}) {
-      for (int threads : {1, 2}) b->Args({soft, resolution, threads});
+      for (int skip : {0, 1}) {
+        for (int threads : {1, 2}) b->Args({soft, resolution, threads, skip});
+      }
     }
   }
 }
@@ -238,8 +246,10 @@ void bake_args(benchmark::internal::Benchmark* b) {
 void bare_args(benchmark::internal::Benchmark* b) {
   for (int soft : {0, 1}) {
     for (int resolution : {512, 1024}) {
-      for (int mode : {0, 1}) b->Args({soft, resolution, 2, mode});
-      b->Args({soft, resolution, 1, 1});
+      for (int skip : {0, 1}) {
+        for (int mode : {0, 1}) b->Args({soft, resolution, 2, mode, skip});
+        b->Args({soft, resolution, 1, 1, skip});
+      }
     }
   }
 }

@@ -44,37 +44,40 @@ def parse(data):
 def tables(data):
     rows = parse(data)
     scene = {"0": "hard (point light)", "1": "soft (area light)"}
-    lines = ["| scene | res | threads | wall (ms) | CPU (ms) | rays | Mrays/s wall | Mrays/CPU-s | bare 1-ray Mrays/CPU-s | bare stream Mrays/CPU-s | baker / best bare (CPU) | (wall) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    validity = {"0": "every ray", "1": "skips (default)"}
+    lines = ["| scene | res | validity test | threads | wall (ms) | CPU (ms) | rays | of which validity | Mrays/s wall | Mrays/CPU-s | bare 1-ray Mrays/CPU-s | bare stream Mrays/CPU-s | baker / best bare (CPU) | (wall) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     speedups = []
+    cpu_rate = lambda x: x["rays"] / x["cpu_time"] / 1e3 if x else float("nan")
+    wall_rate = lambda x: x["rays"] / x["real_time"] / 1e3 if x else float("nan")
     for s in ("0", "1"):
         for res in ("512", "1024"):
-            t1 = rows.get(("BM_Bake", s, res, "1"))
-            for th in ("1", "2"):
-                b = rows.get(("BM_Bake", s, res, th))
-                if not b:
-                    continue
-                bare = [rows.get(("BM_Bare", s, res, "2", m)) for m in ("0", "1")]
-                cpu_rate = lambda x: x["rays"] / x["cpu_time"] / 1e3 if x else float("nan")
-                wall_rate = lambda x: x["rays"] / x["real_time"] / 1e3 if x else float("nan")
-                bare_cpu = [cpu_rate(x) for x in bare]
-                rate, rate_cpu = wall_rate(b), cpu_rate(b)
-                cells = f"| {scene[s]} | {res}² | {th} | {b['real_time']:.0f} | {b['cpu_time']:.0f} | {b['rays']:.3g} | {rate:.2f} | {rate_cpu:.2f} | "
-                if th == "2":
-                    wall_ratio = rate / max(wall_rate(x) for x in bare)
-                    cells += f"{bare_cpu[0]:.2f} | {bare_cpu[1]:.2f} | {rate_cpu / max(bare_cpu):.0%} | {wall_ratio:.0%} |"
-                else:
-                    cells += "| | | |"
-                lines.append(cells)
-            t2 = rows.get(("BM_Bake", s, res, "2"))
-            b1, b2 = rows.get(("BM_Bare", s, res, "1", "1")), rows.get(("BM_Bare", s, res, "2", "1"))
-            bare = f"{b1['real_time'] / b2['real_time']:.2f}× | {b1['cpu_time'] / b2['cpu_time']:.2f}" if b1 and b2 else " | "
-            if t1 and t2:
-                speedups.append(f"| {scene[s]} | {res}² | {t1['real_time'] / t2['real_time']:.2f}× | "
-                                f"{t1['cpu_time'] / t2['cpu_time']:.2f} | {bare} |")
-    lines += ["", "| scene | res | 1 → 2 threads wall speed-up | CPU(1) / CPU(2) (1 = no threading overhead) | "
+            for v in ("0", "1"):
+                t1 = rows.get(("BM_Bake", s, res, "1", v))
+                for th in ("1", "2"):
+                    b = rows.get(("BM_Bake", s, res, th, v))
+                    if not b:
+                        continue
+                    bare = [rows.get(("BM_Bare", s, res, "2", m, v)) for m in ("0", "1")]
+                    bare_cpu = [cpu_rate(x) for x in bare]
+                    rate, rate_cpu = wall_rate(b), cpu_rate(b)
+                    cells = (f"| {scene[s]} | {res}² | {validity[v]} | {th} | {b['real_time']:.0f} | {b['cpu_time']:.0f} | "
+                             f"{b['rays']:.3g} | {b.get('validity_rays', float('nan')):.3g} | {rate:.2f} | {rate_cpu:.2f} | ")
+                    if th == "2":
+                        wall_ratio = rate / max(wall_rate(x) for x in bare)
+                        cells += f"{bare_cpu[0]:.2f} | {bare_cpu[1]:.2f} | {rate_cpu / max(bare_cpu):.0%} | {wall_ratio:.0%} |"
+                    else:
+                        cells += "| | | |"
+                    lines.append(cells)
+                t2 = rows.get(("BM_Bake", s, res, "2", v))
+                b1, b2 = rows.get(("BM_Bare", s, res, "1", "1", v)), rows.get(("BM_Bare", s, res, "2", "1", v))
+                bare = f"{b1['real_time'] / b2['real_time']:.2f}× | {b1['cpu_time'] / b2['cpu_time']:.2f}" if b1 and b2 else " | "
+                if t1 and t2:
+                    speedups.append(f"| {scene[s]} | {res}² | {validity[v]} | {t1['real_time'] / t2['real_time']:.2f}× | "
+                                    f"{t1['cpu_time'] / t2['cpu_time']:.2f} | {bare} |")
+    lines += ["", "| scene | res | validity test | 1 → 2 threads wall speed-up | CPU(1) / CPU(2) (1 = no threading overhead) | "
                   "bare stream loop 1 → 2 threads wall | bare CPU(1) / CPU(2) |",
-              "|---|---|---|---|---|---|"] + speedups
+              "|---|---|---|---|---|---|---|"] + speedups
     lines += ["", "| early exit | time (ms) | rays | penumbra points | RMS error / peak vs 1024 spp |", "|---|---|---|---|---|"]
     for arg, label in (("1", "on (kEarlyExitSamples first samples)"), ("0", "off")):
         b = rows.get(("BM_EarlyExit", arg))
