@@ -29,9 +29,10 @@ const std::vector<Vector3d>& local_directions(int count) {
   return directions;
 }
 
-// A directed edge by its corners' positions (meshes split vertices at
-// seams, so indices would not meet).
-using Edge = std::array<double, 6>;
+// A directed edge of a scene mesh by its corners' positions (meshes split
+// vertices at seams, so indices would not meet); the mesh first, so that a
+// box standing on a floor whose grid shares its bottom edges stays apart.
+using Edge = std::array<double, 7>;
 
 struct EdgeHash {
   std::size_t operator()(const Edge& e) const {
@@ -48,17 +49,17 @@ struct EdgeHash {
 Edge edge(const Geometry& g, int t, int i) {
   const Vector3d& a = g.P[std::size_t(g.F[std::size_t(t)][i])];
   const Vector3d& b = g.P[std::size_t(g.F[std::size_t(t)][(i + 1) % 3])];
-  return {a.x(), a.y(), a.z(), b.x(), b.y(), b.z()};
+  return {double(g.mesh[std::size_t(t)]), a.x(), a.y(), a.z(), b.x(), b.y(), b.z()};
 }
 
-Edge reversed(const Edge& e) { return {e[3], e[4], e[5], e[0], e[1], e[2]}; }
+Edge reversed(const Edge& e) { return {e[0], e[4], e[5], e[6], e[1], e[2], e[3]}; }
 
 int find_root(std::vector<int>& parent, int t) {
   while (parent[std::size_t(t)] != t) t = parent[std::size_t(t)] = parent[std::size_t(parent[std::size_t(t)])];
   return t;
 }
 
-// The mesh components (triangles joined across shared edges), each with
+// The mesh components (triangles of one scene mesh joined across shared edges), each with
 // whether it is a closed solid: every directed edge used exactly once and
 // its reverse once, and a volume above 1e-6 of its bounding box's cube (a
 // sheet of two faces back to back encloses nothing). Indexed by root triangle.

@@ -238,6 +238,41 @@ TEST(Validity, ShortcutsGiveTheSameTexelsAsTracingEveryRay) {
   EXPECT_LT(rays_closed * 20, rays_closed_all);
 }
 
+TEST(Validity, BoxWhoseBottomEdgesAreAFloorGridsEdgesIsStillASolid) {
+  // A floor of 3 × 3 one-metre cells (lines at ±0.5 m), the box's bottom
+  // edges lying on grid edges: the two meshes share edges, yet each is
+  // closed or open on its own, so the open floor still skips its rays.
+  lm::scene::Scene scene;
+  const int m = test::add_material(scene, Vector3d(0.7, 0.7, 0.7));
+  std::vector<Vector3d> V;
+  std::vector<Eigen::Vector2d> UV;
+  std::vector<Eigen::Vector3i> F;
+  for (int j = 0; j <= 3; ++j) {
+    for (int i = 0; i <= 3; ++i) {
+      V.emplace_back(i - 1.5, j - 1.5, 0.0);
+      UV.emplace_back(i / 3.0, j / 3.0);
+    }
+  }
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) {
+      const int a = j * 4 + i;
+      F.emplace_back(a, a + 1, a + 5);
+      F.emplace_back(a, a + 5, a + 4);
+    }
+  }
+  test::add_mesh(scene, V, F, UV, m);
+  test::add_box(scene, Vector3d(-0.5, -0.5, 0), Vector3d(0.5, 0.5, 0.5), m, false, false);
+  lm::scene::PunctualLight light;
+  light.position = {1, 1, 2};
+  light.intensity = 10;
+  scene.lights.push_back(light);
+  const BakeResult all = bake_scene(scene, false), skipped = bake_scene(scene, true);
+  EXPECT_TRUE(same_texels(skipped.lightmap, all.lightmap));
+  EXPECT_GT(all.stats.texels_invalid, 100u);
+  EXPECT_EQ(skipped.stats.texels_invalid, all.stats.texels_invalid);
+  EXPECT_LT(skipped.stats.rays_validity * 20, all.stats.rays_validity);
+}
+
 TEST(Validity, OpenFloorUnderALightTakesNoValidityRays) {
   lm::scene::Scene scene;
   test::add_plane(scene, 2.0, 0.0, test::add_material(scene, Vector3d(0.5, 0.5, 0.5)));
