@@ -3,12 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
-#include <functional>
 #include <limits>
 #include <numeric>
 #include <tuple>
-#include <unordered_map>
 #include <vector>
 
 #include "bake/sampling.h"
@@ -29,30 +26,25 @@ const std::vector<Vector3d>& local_directions(int count) {
   return directions;
 }
 
-// A directed edge of a scene mesh by its corners' positions (meshes split
-// vertices at seams, so indices would not meet); the mesh first, so that a
-// box standing on a floor whose grid shares its bottom edges stays apart.
-using Edge = std::array<double, 7>;
-
-struct EdgeHash {
-  std::size_t operator()(const Edge& e) const {
-    std::size_t h = 0;
-    for (double x : e) {
-      std::uint64_t bits;
-      std::memcpy(&bits, &x, sizeof bits);
-      h = h * 0x100000001b3ull ^ std::hash<std::uint64_t>()(bits);
-    }
-    return h;
-  }
+// An edge of a scene mesh by its corners' positions (meshes split vertices
+// at seams, so indices would not meet), the mesh first, so that a box
+// standing on a floor whose grid shares its bottom edges stays apart; the
+// corners in ascending order, with the direction the triangle runs it.
+struct EdgeUse {
+  std::array<double, 7> key;
+  bool forward;  ///< the triangle runs it from key's first corner to its second
+  int triangle;
+  bool operator<(const EdgeUse& o) const { return key < o.key; }
 };
 
-Edge edge(const Geometry& g, int t, int i) {
+EdgeUse edge_use(const Geometry& g, int t, int i) {
   const Vector3d& a = g.P[std::size_t(g.F[std::size_t(t)][i])];
   const Vector3d& b = g.P[std::size_t(g.F[std::size_t(t)][(i + 1) % 3])];
-  return {double(g.mesh[std::size_t(t)]), a.x(), a.y(), a.z(), b.x(), b.y(), b.z()};
+  const bool forward = std::tie(a.x(), a.y(), a.z()) < std::tie(b.x(), b.y(), b.z());
+  const Vector3d& lo = forward ? a : b;
+  const Vector3d& hi = forward ? b : a;
+  return {{double(g.mesh[std::size_t(t)]), lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()}, forward, t};
 }
-
-Edge reversed(const Edge& e) { return {e[0], e[4], e[5], e[6], e[1], e[2], e[3]}; }
 
 int find_root(std::vector<int>& parent, int t) {
   while (parent[std::size_t(t)] != t) t = parent[std::size_t(t)] = parent[std::size_t(parent[std::size_t(t)])];
@@ -71,17 +63,22 @@ struct Components {
 
 Components components(const Geometry& g) {
   const auto n = std::size_t(g.triangle_count());
-  std::unordered_map<Edge, int, EdgeHash> uses;
-  std::unordered_map<Edge, int, EdgeHash> first_owner;  // by the undirected edge's smaller direction
+  std::vector<EdgeUse> uses;
+  uses.reserve(3 * n);
+  for (int t = 0; t < int(n); ++t) {
+    for (int i = 0; i < 3; ++i) uses.push_back(edge_use(g, t, i));
+  }
+  std::sort(uses.begin(), uses.end());
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
-  for (int t = 0; t < int(n); ++t) {
-    for (int i = 0; i < 3; ++i) {
-      const Edge e = edge(g, t, i);
-      ++uses[e];
-      const auto owner = first_owner.emplace(std::min(e, reversed(e)), t);
-      if (!owner.second) parent[std::size_t(find_root(parent, t))] = find_root(parent, owner.first->second);
+  std::vector<std::pair<std::size_t, std::size_t>> groups;  // uses of one edge: [first, last)
+  for (std::size_t first = 0; first < uses.size();) {
+    std::size_t last = first + 1;
+    for (; last < uses.size() && uses[last].key == uses[first].key; ++last) {
+      parent[std::size_t(find_root(parent, uses[last].triangle))] = find_root(parent, uses[first].triangle);
     }
+    groups.emplace_back(first, last);
+    first = last;
   }
   Components c;
   c.solid.assign(n, 1);
@@ -89,13 +86,14 @@ Components components(const Geometry& g) {
   c.upper.assign(n, Vector3d::Constant(-INFINITY));
   std::vector<double> volume(n, 0.0);
   for (int t = 0; t < int(n); ++t) c.root.push_back(find_root(parent, t));
+  // Closed: every edge used exactly twice, once in each direction.
+  for (const auto& [first, last] : groups) {
+    if (last - first != 2 || uses[first].forward == uses[first + 1].forward) {
+      c.solid[std::size_t(c.root[std::size_t(uses[first].triangle)])] = 0;
+    }
+  }
   for (std::size_t t = 0; t < n; ++t) {
     const auto r = std::size_t(c.root[t]);
-    for (int i = 0; i < 3; ++i) {
-      const Edge e = edge(g, int(t), i);
-      const auto back = uses.find(reversed(e));
-      if (uses[e] != 1 || back == uses.end() || back->second != 1) c.solid[r] = 0;
-    }
     const Vector3d& o = g.P[std::size_t(g.F[r][0])];  // a corner of the component: small numbers
     const Vector3d a = g.P[std::size_t(g.F[t][0])] - o, b = g.P[std::size_t(g.F[t][1])] - o,
                    d = g.P[std::size_t(g.F[t][2])] - o;
@@ -111,10 +109,6 @@ Components components(const Geometry& g) {
   }
   return c;
 }
-
-}  // namespace
-
-namespace {
 
 using PlaneKey = std::tuple<double, double, double, double>;  // normal, offset: sortable
 
@@ -135,6 +129,7 @@ bool boxes_overlap(const Vector3d& lo0, const Vector3d& hi0, const Vector3d& lo1
 }  // namespace
 
 BackFaceReach::BackFaceReach(const Geometry& g, double ray_offset) : margin_(0.5 * ray_offset) {
+  if (std::size_t(g.triangle_count()) > kMostTriangles) return;
   const Components c = components(g);
   const auto n = std::size_t(g.triangle_count());
   std::vector<PlaneKey> open;

@@ -45,10 +45,11 @@ struct ValidityOptions {
 /// (float rounding of vertices and origins is ~100× smaller). Assumes closed
 /// components do not pass through themselves. Too many distinct planes or
 /// boxes (kMostPlanes, kMostBoxes) turn it off: then every origin may, and
-/// none is known enclosed.
+/// none is known enclosed; so do more than kMostTriangles triangles, whose
+/// edges it would sort (~3 µs a triangle here, as much as flattening them).
 class BackFaceReach {
  public:
-  static constexpr std::size_t kMostPlanes = 64, kMostBoxes = 256;
+  static constexpr std::size_t kMostPlanes = 64, kMostBoxes = 256, kMostTriangles = 1 << 15;
 
   BackFaceReach() = default;
   BackFaceReach(const Geometry& geometry, double ray_offset);
