@@ -122,6 +122,13 @@ PlaneKey plane_of(const Geometry& g, std::size_t t) {
   return {n.x(), n.y(), n.z(), n.dot(g.P[std::size_t(g.F[t][0])])};
 }
 
+std::vector<BackFaceReach::Plane> planes_of(std::vector<PlaneKey> keys) {
+  sort_unique(keys);
+  std::vector<BackFaceReach::Plane> planes;
+  for (const PlaneKey& k : keys) planes.push_back({{std::get<0>(k), std::get<1>(k), std::get<2>(k)}, std::get<3>(k)});
+  return planes;
+}
+
 bool boxes_overlap(const Vector3d& lo0, const Vector3d& hi0, const Vector3d& lo1, const Vector3d& hi1, double margin) {
   return (lo0.array() <= hi1.array() + margin).all() && (lo1.array() <= hi0.array() + margin).all();
 }
@@ -144,15 +151,12 @@ BackFaceReach::BackFaceReach(const Geometry& g, double ray_offset) : margin_(0.5
       open.push_back(plane_of(g, t));
     }
   }
-  sort_unique(open);
-  for (const PlaneKey& p : open) planes_.push_back({{std::get<0>(p), std::get<1>(p), std::get<2>(p)}, std::get<3>(p)});
+  planes_ = planes_of(open);
   for (std::size_t r = 0; r < n; ++r) {
     if (!c.solid[r] || c.root[r] != int(r)) continue;
     Solid s{int(r), c.lower[r], c.upper[r], {}};
-    sort_unique(faces[r]);
-    if (one_sided[r] && faces[r].size() <= kMostPlanes) {
-      for (const PlaneKey& p : faces[r]) s.faces.push_back({{std::get<0>(p), std::get<1>(p), std::get<2>(p)}, std::get<3>(p)});
-    }
+    if (one_sided[r]) s.faces = planes_of(faces[r]);
+    if (s.faces.size() > kMostPlanes) s.faces.clear();
     solids_.push_back(s);
   }
   everywhere_ = planes_.size() > kMostPlanes || solids_.size() > kMostBoxes;

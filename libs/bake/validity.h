@@ -49,6 +49,7 @@ struct ValidityOptions {
 /// edges it would sort (~3 µs a triangle here, as much as flattening them).
 class BackFaceReach {
  public:
+  struct Plane { Vector3d normal; double offset; };  ///< n·x = offset
   static constexpr std::size_t kMostPlanes = 64, kMostBoxes = 256, kMostTriangles = 1 << 15;
 
   BackFaceReach() = default;
@@ -60,13 +61,12 @@ class BackFaceReach {
   bool is_certain_from(const Vector3d& origin, const Vector3d& ng) const;
 
  private:
-  struct Plane { Vector3d normal; double offset; };  // n·x = offset
   struct Solid {
     int root;                  ///< its first triangle
     Vector3d lower, upper;     ///< its box
     std::vector<Plane> faces;  ///< its face planes; empty when unknown (too many, or double-sided faces)
+    /// The box of the other triangles touching its box (empty when none).
     Vector3d others_lower{Vector3d::Constant(INFINITY)}, others_upper{Vector3d::Constant(-INFINITY)};
-    ///< box of the other triangles touching its box (empty when none)
   };
   std::vector<Plane> planes_;
   std::vector<Solid> solids_;
@@ -76,8 +76,8 @@ class BackFaceReach {
 
 /// True unless more than `backface_fraction` of `rays` cosine-distributed
 /// rays about the geometric normal hit the back of a single-sided triangle;
-/// true without tracing when `reach` says none can (and
-/// `skip_unreachable`). `key` seeds the directions; adds the rays traced
+/// decided without a ray where `reach` says none can hit a back face, or
+/// every one must (when `skip_unreachable`). `key` seeds the directions; adds the rays traced
 /// to `rays_traced`.
 bool is_valid_point(const lm::trace::TraceScene& scene, const Geometry& geometry, const BackFaceReach& reach,
                     const SurfacePoint& point, const ValidityOptions& options, std::uint64_t seed,
