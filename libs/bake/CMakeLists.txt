@@ -1,4 +1,4 @@
-add_library(lm_bake geometry.cpp rasterize.cpp lights.cpp validity.cpp direct.cpp ao.cpp indirect.cpp bake.cpp)
+add_library(lm_bake geometry.cpp rasterize.cpp lights.cpp validity.cpp area_shadows.cpp direct.cpp ao.cpp indirect.cpp bake.cpp)
 add_library(lm::bake ALIAS lm_bake)
 target_link_libraries(lm_bake PUBLIC lm::trace lm::scene lm::core Eigen3::Eigen PRIVATE TBB::tbb lm_warnings)
 
