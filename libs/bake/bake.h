@@ -33,7 +33,7 @@ struct BakeOptions {
   std::uint64_t seed = 0;
   int early_exit_samples = kEarlyExitSamples;  ///< direct: first batch per point; 0 = no early exit
   int validity_rays = 16;      ///< back-face test rays per sample point; 0 = off
-  bool validity_skips_unreachable = true;  ///< no validity rays where no back face can be hit (same texels)
+  bool validity_skips_unreachable = true;  ///< no validity rays where BackFaceReach decides (same texels)
   int tile_size = 16;          ///< texels per tile side (a TBB work item)
 };
 
@@ -67,7 +67,7 @@ struct BakeScene {
   Geometry geometry;
   LightSet lights;
   std::unique_ptr<lm::trace::TraceScene> trace;
-  BackFaceReach back_faces;  ///< where validity rays can hit a back face at all
+  BackFaceReach back_faces;  ///< where validity rays can hit a back face at all, or must
 };
 
 /// Flattens `scene`, collects its lights and builds the trace scene; throws

@@ -23,7 +23,7 @@ namespace lm::bake {
 struct ValidityOptions {
   int rays = 16;                     ///< closest-hit rays per sample point (0 = every point is valid)
   double backface_fraction = 0.5;    ///< invalid when more than this fraction hits back faces
-  bool skip_unreachable = true;      ///< no rays where BackFaceReach proves none can hit a back face
+  bool skip_unreachable = true;      ///< no rays where BackFaceReach decides the answer
 };
 
 /// Where a ray can hit the back of a single-sided triangle at all, found
