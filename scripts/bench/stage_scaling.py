@@ -15,16 +15,29 @@ For each resolution it runs one adaptive pass of scripts/lightmap.mk from
 scratch (EFFECTS=direct, PASSES=1, pipeline defaults: unwrap, bake, wavelet,
 relax, remap, bake again, compose) in --work/SCENE-RES, one stage at a time
 (make -j1). scripts/stage records each stage's wall time, CPU time (user +
-system, all threads) and peak resident memory. Written to --results:
-- stage_scaling.csv: one row per resolution and stage;
+system, all threads) and peak resident memory (GNU time's maximum RSS, as
+`/usr/bin/time -v` reports it). Written to --results:
+- stage_scaling.csv: one row per resolution and stage, with the load average
+  before and after that resolution's run and, for relax, its steps and
+  whether it settled (read from the warp's header);
 - stage_scaling.png: wall time, CPU time and peak memory against texels,
   log-log, one line per stage, with reference slopes N and N log N;
-- stage_scaling.md: the tables and the fitted exponents (slope of log time,
-  or log memory, against log texels over the two largest resolutions), with
-  the machine, the date and the load average before and after.
-On 2026-12-13, at load 9-14 on the shared 2-core machine, the demo took 20 min
-up to 1024^2, 15 min of it relax at 1024^2 (250 s CPU): relax at 2048^2 on the
-demo's gradient needs some 1000 s CPU more, so give --timeout.
+- stage_scaling.md: the tables and two exponents per stage: the slope of a
+  least-squares fit of log value against log texels over every resolution,
+  and the slope between the two largest; with the machine, the date and the
+  load average of every run.
+Rows of resolutions not run this time are kept from the CSV already in
+--results, so one resolution, or one stage, can be re-run later:
+
+  scripts/bench/stage_scaling.py --resolutions 2048 --from-stage relax
+
+keeps unwrap, bake and wavelet of --work/demo-2048 and re-runs relax and
+every stage after it (their inputs change with relax's warp). --relax-steps N
+caps relax's step budget (relax --steps; default 100 000), so that a slow
+relax still ends with a warp (not settled) and the stages after it get figures.
+On 2026-12-13, session 4's relax on the demo's gradient took 250 s CPU at
+1024^2 with d4 (load 9-14); with d16 (the filter rule from 768^2) session 5's
+took 511 s CPU (idle).
 """
 import argparse
 import csv
@@ -43,19 +56,28 @@ MAKEFILE = ROOT / "scripts" / "lightmap.mk"
 # The stages of one pass in pipeline order, as scripts/lightmap.mk names them, and their labels.
 STAGES = [("unwrap", "unwrap"), ("bake-pass0", "bake"), ("wavelet1", "wavelet"), ("relax1", "relax"),
           ("remap1", "remap"), ("bake-pass1", "bake again"), ("compose", "compose")]
-FIELDS = ["scene", "resolution", "texels", "stage", "wall_s", "cpu_s", "peak_rss_mib"]
+# What each stage writes in the run folder (scripts/lightmap.mk's names for one pass), in the same order.
+OUTPUTS = ["atlas.gltf", "pass0.exr", "gradient.exr", "warp.exr", "adaptive.gltf", "pass1.exr", "final.exr"]
+FIELDS = ["scene", "resolution", "texels", "stage", "wall_s", "cpu_s", "peak_rss_mib", "started", "load_before",
+          "load_after", "run_status", "note"]
 
 
 def run_pipeline(args, resolution):
-    """One pass at `resolution` from scratch: its folder, and None or why it stopped early.
+    """One pass at `resolution`: its folder, and None or why it stopped early.
 
-    make runs in its own session, so that a run past --timeout is stopped with every stage it started."""
+    From scratch, or with --from-stage from that stage on: its output and those of the stages after it are
+    removed, so make re-runs them and keeps the earlier ones. make runs in its own session, so that a run past
+    --timeout is stopped with every stage it started."""
     out = args.work / f"{args.scene}-{resolution}"
-    if out.exists():
+    if args.from_stage:
+        remove_from_stage(out, args.from_stage)
+    elif out.exists():
         shutil.rmtree(out)
+    relax_options = "--dynamic" + (f" --steps {args.relax_steps}" if args.relax_steps else "")
     make = subprocess.Popen(["make", "--no-print-directory", "-s", "-j1", "-f", str(MAKEFILE),
                              f"SCENE={ROOT / 'scenes' / (args.scene + '.gltf')}", f"OUT={out}", f"BIN={args.bin}",
-                             f"RESOLUTION={resolution}", "PASSES=1", "EFFECTS=direct", str(out / "final.exr")],
+                             f"RESOLUTION={resolution}", "PASSES=1", "EFFECTS=direct", f"RELAX_OPTS={relax_options}",
+                             str(out / "final.exr")],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
     try:
         _, errors = make.communicate(timeout=args.timeout or None)
@@ -69,31 +91,78 @@ def run_pipeline(args, resolution):
     return out, None
 
 
-def stage_rows(scene, resolution, out):
-    """The CSV rows of the stages of one run that finished, from the records scripts/stage wrote in OUT/.stages."""
+def remove_from_stage(out, first):
+    """Removes the outputs and records of stage `first` (a label of STAGES) and of every stage after it."""
+    labels = [label for _, label in STAGES]
+    for (name, _), output in list(zip(STAGES, OUTPUTS))[labels.index(first):]:
+        for path in (out / ".stages" / f"{name}.json", out / output):
+            path.unlink(missing_ok=True)
+
+
+def stage_rows(scene, resolution, out, run):
+    """The CSV rows of the stages of one run that finished, from the records scripts/stage wrote in OUT/.stages.
+
+    run: the columns every row of this run shares (started, load before and after)."""
     rows = []
-    for name, label in STAGES:
+    for (name, label), output in zip(STAGES, OUTPUTS):
         path = out / ".stages" / f"{name}.json"
         if not path.exists():
             continue
         record = json.loads(path.read_text())
-        rows.append(dict(scene=scene, resolution=resolution, texels=resolution ** 2, stage=label,
+        note = relax_note(out / output) if label == "relax" else ""
+        rows.append(dict(run, scene=scene, resolution=resolution, texels=resolution ** 2, stage=label,
                          wall_s=record["seconds"], cpu_s=record["cpu_seconds"],
-                         peak_rss_mib=round(record["peak_rss_kib"] / 1024, 1)))
+                         peak_rss_mib=round(record["peak_rss_kib"] / 1024, 1), note=note))
     return rows
+
+
+def relax_note(warp):
+    """relax's steps (per level, coarsest first) and whether it settled, from the warp's header."""
+    attributes = exr_string_attributes(warp)
+    settled = "settled" if attributes.get("lm:relax:converged") == "1" else "not settled (step budget spent)"
+    steps, levels = attributes.get("lm:relax:steps", "?"), attributes.get("lm:relax:level_steps", "?")
+    return f"{steps} steps ({levels} per level, coarsest first), {settled}"
+
+
+def exr_string_attributes(path):
+    """The string attributes of an EXR header (OpenEXR file layout: magic, version, then name, type, size, value)."""
+    data = path.read_bytes()[:1 << 16]
+    at, attributes = 8, {}
+    while at < len(data) and data[at] != 0:
+        name_end = data.index(0, at)
+        type_end = data.index(0, name_end + 1)
+        size = int.from_bytes(data[type_end + 1:type_end + 5], "little")
+        value = data[type_end + 5:type_end + 5 + size]
+        if data[name_end + 1:type_end] == b"string":
+            attributes[data[at:name_end].decode()] = value.decode(errors="replace")
+        at = type_end + 5 + size
+    return attributes
 
 
 def with_totals(rows):
     """rows plus one 'total' row per complete run: summed times, largest peak (the stages run one at a time)."""
     totals = []
     for resolution in dict.fromkeys(r["resolution"] for r in rows):
-        run = [r for r in rows if r["resolution"] == resolution]
+        run = [r for r in rows if r["resolution"] == resolution and r["stage"] != "total"]
         if len(run) < len(STAGES):
             continue
         totals.append(dict(run[0], stage="total", wall_s=round(sum(r["wall_s"] for r in run), 3),
                            cpu_s=round(sum(r["cpu_s"] for r in run), 2),
-                           peak_rss_mib=max(r["peak_rss_mib"] for r in run)))
-    return rows + totals
+                           peak_rss_mib=max(r["peak_rss_mib"] for r in run), note=""))
+    return [r for r in rows if r["stage"] != "total"] + totals
+
+
+def read_kept_rows(path, resolutions):
+    """The rows of an earlier stage_scaling.csv for the resolutions not in `resolutions` (none if it is missing)."""
+    if not path.exists():
+        return []
+    numeric = dict(resolution=int, texels=int, wall_s=float, cpu_s=float, peak_rss_mib=float)
+    rows = []
+    for row in csv.DictReader(open(path)):
+        row = {k: numeric[k](v) if k in numeric else (v or "") for k, v in row.items()}
+        if row["resolution"] not in resolutions:
+            rows.append(row)
+    return rows
 
 
 def series(rows, stage, key):
@@ -107,6 +176,15 @@ def exponent(points):
         return None
     (n0, v0), (n1, v1) = points[-2], points[-1]
     return math.log(v1 / v0) / math.log(n1 / n0)
+
+
+def fitted_exponent(points):
+    """Slope b of a least-squares fit log value = a + b log texels over every point (None below 2 or if one is 0)."""
+    if len(points) < 2 or min(v for _, v in points) <= 0:
+        return None
+    xs, ys = [math.log(n) for n, _ in points], [math.log(v) for _, v in points]
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
 
 
 def plot(rows, path):
@@ -127,10 +205,12 @@ def plot(rows, path):
             ax.plot([n for n, _ in points], [v for _, v in points], "o-", label=stage, **style)
         # The reference slopes start from the smallest run's total and span every texel count measured.
         texels = sorted({r["texels"] for r in rows})
-        n0, v0 = series(rows, "total", key)[0]
-        ax.plot(texels, [v0 * n / n0 for n in texels], ":", color="0.5", label="∝ N")
-        ax.plot(texels, [v0 * n * math.log(n) / (n0 * math.log(n0)) for n in texels], "--", color="0.5",
-                label="∝ N log N")
+        totals = series(rows, "total", key)
+        if totals:
+            n0, v0 = totals[0]
+            ax.plot(texels, [v0 * n / n0 for n in texels], ":", color="0.5", label="∝ N")
+            ax.plot(texels, [v0 * n * math.log(n) / (n0 * math.log(n0)) for n in texels], "--", color="0.5",
+                    label="∝ N log N")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("texels N")
@@ -151,22 +231,34 @@ def number(value):
 
 def table(rows, key, header):
     """Markdown: one row per stage, one column per resolution, then the exponent."""
-    resolutions = list(dict.fromkeys(r["resolution"] for r in rows))
-    lines = ["| " + " | ".join([header] + [f"{res}²" for res in resolutions] + ["exponent"]) + " |",
-             "|" + "---|" * (len(resolutions) + 2)]
+    resolutions = sorted({r["resolution"] for r in rows})
+    lines = ["| " + " | ".join([header] + [f"{res}²" for res in resolutions] +
+                               ["exponent (fit)", "exponent (last two)"]) + " |",
+             "|" + "---|" * (len(resolutions) + 3)]
     for stage in dict.fromkeys(r["stage"] for r in rows):
         by_res = {r["resolution"]: r[key] for r in rows if r["stage"] == stage}
+        points = series(rows, stage, key)
         lines.append("| " + " | ".join([stage] + [number(by_res.get(res)) for res in resolutions] +
-                                       [number(exponent(series(rows, stage, key)))]) + " |")
+                                       [number(fitted_exponent(points)), number(exponent(points))]) + " |")
     return "\n".join(lines)
 
 
-def summary(rows, scene, started, finished, stops):
-    """The three tables as markdown; `stops`: one line per run that did not finish."""
+def summary(rows, scene):
+    """The three tables as markdown, after one line per resolution's run and one per relax run."""
+    runs = []
+    for resolution in sorted({r["resolution"] for r in rows}):
+        run = next(r for r in rows if r["resolution"] == resolution)
+        stages = {r["stage"] for r in rows if r["resolution"] == resolution}
+        missing = [label for _, label in STAGES if label not in stages]
+        relax = next((r["note"] for r in rows if r["resolution"] == resolution and r["stage"] == "relax"), "")
+        runs.append(f"- {resolution}²: run {run['started']}, load average {run['load_before']} before, "
+                    f"{run['load_after']} after" + (f"; relax {relax}" if relax else "") +
+                    (f"; stopped: {run['run_status']}" if run["run_status"] != "ok" else "") +
+                    (f"; no figures for {', '.join(missing)}" if missing else "") + ".")
     return "\n\n".join([
-        f"Scene {scene}; started {started}; finished {finished}.", *stops,
-        "Exponent: slope of log value against log texels between the two largest resolutions "
-        "(1 = linear in the texel count).",
+        f"Scene {scene}.", "\n".join(runs),
+        "Exponent: slope of log value against log texels (1 = linear in the texel count), by a least-squares "
+        "fit over every resolution and between the two largest.",
         table(rows, "wall_s", "wall s"), table(rows, "cpu_s", "CPU s"), table(rows, "peak_rss_mib", "peak MiB")]) + "\n"
 
 
@@ -178,10 +270,12 @@ def write_csv(path, rows):
     log(f"wrote {path}")
 
 
-def machine():
-    cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
-    load = " ".join(open("/proc/loadavg").read().split()[:3])
-    return f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} ({cpu}, {os.cpu_count()} cores, load average {load})"
+def now():
+    return time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+
+
+def load_average():
+    return " ".join(open("/proc/loadavg").read().split()[:3])
 
 
 def log(message):
@@ -198,6 +292,9 @@ def parse_args():
     p.add_argument("--resolutions", default="256,512,1024,2048", help="atlas sides, comma-separated")
     p.add_argument("--timeout", type=float, default=0,
                    help="seconds after which a resolution's run is stopped (0 = none); its finished stages count")
+    p.add_argument("--relax-steps", type=int, default=0, help="relax's step budget (relax --steps; 0 = its default)")
+    p.add_argument("--from-stage", choices=[label for _, label in STAGES],
+                   help="keep the stages before this one from the last run in --work and re-run it and the rest")
     a = p.parse_args()
     a.bin, a.work = a.bin.resolve(), a.work.resolve()
     a.resolutions = [int(r) for r in a.resolutions.split(",") if r]
@@ -208,19 +305,19 @@ def main():
     a = parse_args()
     for folder in (a.work, a.results):
         folder.mkdir(parents=True, exist_ok=True)
-    started = machine()
-    rows, stops = [], []
+    cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
+    rows = read_kept_rows(a.results / "stage_scaling.csv", a.resolutions)
     for resolution in a.resolutions:
+        run = dict(started=f"{now()} ({cpu}, {os.cpu_count()} cores)", load_before=load_average())
         start = time.perf_counter()
         out, stop = run_pipeline(a, resolution)
-        rows += stage_rows(a.scene, resolution, out)
+        run.update(load_after=load_average(), run_status=stop or "ok")
+        rows += stage_rows(a.scene, resolution, out, run)
         log(f"{a.scene} {resolution}^2: {time.perf_counter() - start:.0f} s, {stop or 'ok'}")
-        if stop:
-            stops.append(f"{resolution}²: {stop}; the stages from the one it was in on have no figures.")
-    rows = with_totals(rows)
+    rows = with_totals(sorted(rows, key=lambda r: r["resolution"]))
     write_csv(a.results / "stage_scaling.csv", rows)
     plot(rows, a.results / "stage_scaling.png")
-    (a.results / "stage_scaling.md").write_text(summary(rows, a.scene, started, machine(), stops))
+    (a.results / "stage_scaling.md").write_text(summary(rows, a.scene))
     log(f"wrote {a.results / 'stage_scaling.md'}")
 
 

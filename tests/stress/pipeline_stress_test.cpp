@@ -124,11 +124,15 @@ TEST(HugeAtlas, ExrClaimingFortyThousandSquaredIsOneLineErrorInEveryReader) {
   }
 }
 
-// The long form only: a 4096² atlas through every stage.
+// The long form only: a 4096² atlas (16.8 M texels) through every stage.
+// The case is about sizes (buffers, indices, the validators at that count),
+// so relax gets a capped budget: settling at 4096² would take hours, and
+// BreakRelax checks relax's whole budget on hostile gradients at 256².
 TEST(HugeAtlas, FourThousandSquaredRunsThroughThePipelineInTheLongForm) {
   if (!is_long_form()) GTEST_SKIP() << "long form only (scripts/stress)";
+  constexpr int kRelaxSteps = 1000;
   const fs::path dir = lm::test::scratch_dir();
-  EXPECT_EQ(run_pipeline(shipped_scene("hard_shadow.gltf"), pipeline_files(dir), 4096), 7);
+  EXPECT_EQ(run_pipeline(shipped_scene("hard_shadow.gltf"), pipeline_files(dir), 4096, kRelaxSteps), 7);
 }
 
 }  // namespace

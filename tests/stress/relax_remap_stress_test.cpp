@@ -21,8 +21,32 @@ namespace {
 using namespace lm::stress;
 using lm::test::run;
 
-// One atlas for every case: hard_shadow (plane and box, several charts),
-// unwrapped and baked once; the bake gives the chart mask.
+// hard_shadow (plane and box, several charts) unwrapped at n² in `dir`, and
+// baked once for the chart mask.
+struct StressAtlasFiles {
+  fs::path scene;
+  int resolution = 0;
+  lm::Texels<float> mask;
+};
+
+StressAtlasFiles make_stress_atlas(const fs::path& dir, int resolution) {
+  StressAtlasFiles a{dir / "atlas.gltf", resolution, {}};
+  if (!stage("unwrap", quoted(shipped_scene("hard_shadow.gltf")) + " --resolution " + std::to_string(resolution),
+             a.scene, expect_valid_layout) ||
+      !stage("bake", quoted(a.scene) + " --samples 1", dir / "coverage.exr", expect_valid_lightmap))
+    return a;
+  a.mask = read_finite_exr(dir / "coverage.exr").channel("A").texels;
+  return a;
+}
+
+// remap both ways: refined (the pipeline's default) and damped only.
+void expect_remap_contract(const fs::path& atlas, const fs::path& warp, const fs::path& dir) {
+  stage("remap", quoted(atlas) + " " + quoted(warp), dir / "adaptive.gltf", expect_valid_layout);
+  stage("remap", quoted(atlas) + " " + quoted(warp) + " --no-refine", dir / "adaptive-damped.gltf",
+        expect_valid_layout);
+}
+
+// One atlas for every case of the suite: 64² (256² in the long form).
 class StressAtlas : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -30,25 +54,14 @@ class StressAtlas : public ::testing::Test {
     dir_ = fs::temp_directory_path() / "lm-tests" / ("StressAtlas-" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    resolution_ = sized(64, 256);
-    ASSERT_TRUE(stage("unwrap", quoted(shipped_scene("hard_shadow.gltf")) + " --resolution " + std::to_string(resolution_),
-                      atlas(), expect_valid_layout));
-    ASSERT_TRUE(stage("bake", quoted(atlas()) + " --samples 1", dir_ / "coverage.exr", expect_valid_lightmap));
-    mask_ = read_finite_exr(dir_ / "coverage.exr").channel("A").texels;
+    atlas_ = make_stress_atlas(dir_, sized(64, 256));
+    ASSERT_FALSE(atlas_.mask.empty());
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
-  static fs::path atlas() { return dir_ / "atlas.gltf"; }
-
-  // remap both ways: refined (the pipeline's default) and damped only.
-  static void expect_remap_contract(const fs::path& warp, const fs::path& dir) {
-    stage("remap", quoted(atlas()) + " " + quoted(warp), dir / "adaptive.gltf", expect_valid_layout);
-    stage("remap", quoted(atlas()) + " " + quoted(warp) + " --no-refine", dir / "adaptive-damped.gltf",
-          expect_valid_layout);
-  }
+  static fs::path atlas() { return atlas_.scene; }
 
   static inline fs::path dir_;
-  static inline int resolution_ = 0;
-  static inline lm::Texels<float> mask_;
+  static inline StressAtlasFiles atlas_;
 };
 
 struct GradientPattern {
@@ -107,14 +120,15 @@ TEST_P(BreakRelax, WarpValidatesOrFailsInOneLineAndRemapHoldsToo) {
   const GradientPattern& pattern = gradient_patterns()[std::size_t(std::get<0>(GetParam()))];
   const fs::path dir = lm::test::scratch_dir();
   const fs::path gradient = dir / "gradient.exr", warp = dir / "warp.exr";
-  write_gradient(gradient, pattern, resolution_, mask_);
+  write_gradient(gradient, pattern, atlas_.resolution, atlas_.mask);
   // The short form caps the step budget (the contract holds at any budget; a
   // 8-texel checkerboard needs 12 s of CPU at 64² within the default 100 000).
   const std::string budget = is_long_form() ? "" : " --steps 3000";
   if (!stage("relax", quoted(gradient) + " " + kRelaxOptions[std::get<1>(GetParam())].args + budget, warp,
              expect_valid_warp))
     return;
-  expect_remap_contract(warp, dir);
+  print_relax_outcome(warp);
+  expect_remap_contract(atlas(), warp, dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Stress, BreakRelax,
@@ -125,10 +139,16 @@ INSTANTIATE_TEST_SUITE_P(Stress, BreakRelax,
                                   kRelaxOptions[std::get<1>(test.param)].name;
                          });
 
-// Noise of many seeds, in the long form only.
-TEST_F(StressAtlas, NoiseOfManySeedsInTheLongForm) {
+// Noise of many seeds, in the long form only, with relax's whole step budget.
+// At 64²: what the seeds add is more realizations of the noise, not a bigger
+// lattice; BreakRelax's Noise and SparseNoise run the long form's 256² with
+// the whole budget. 16 seeds at 256² took 2983 s (session 5, loaded), most of
+// the long form.
+TEST(NoiseSeeds, ManySeedsOfNoiseRelaxAndRemapInTheLongForm) {
   if (!is_long_form()) GTEST_SKIP() << "long form only (scripts/stress)";
   const fs::path dir = lm::test::scratch_dir();
+  const StressAtlasFiles small = make_stress_atlas(dir, 64);
+  ASSERT_FALSE(small.mask.empty());
   for (std::uint64_t seed = 1; seed <= 16; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const GradientPattern noise{"Noise", [seed](int x, int y, int n) {
@@ -136,8 +156,11 @@ TEST_F(StressAtlas, NoiseOfManySeedsInTheLongForm) {
                                   return all(float(rng.uniform() * rng.uniform()));
                                 }};
     const fs::path gradient = dir / "gradient.exr", warp = dir / "warp.exr";
-    write_gradient(gradient, noise, resolution_, mask_);
-    if (stage("relax", quoted(gradient), warp, expect_valid_warp)) expect_remap_contract(warp, dir);
+    write_gradient(gradient, noise, small.resolution, small.mask);
+    if (stage("relax", quoted(gradient), warp, expect_valid_warp)) {
+      print_relax_outcome(warp);
+      expect_remap_contract(small.scene, warp, dir);
+    }
     fs::remove(warp);
   }
 }
@@ -208,7 +231,7 @@ class NearDegenerateWarp : public StressAtlas, public ::testing::WithParamInterf
 TEST_P(NearDegenerateWarp, RemapWritesAValidLayoutOrFailsInOneLine) {
   const DegenerateWarp& shape = degenerate_warps()[std::size_t(GetParam())];
   const fs::path dir = lm::test::scratch_dir();
-  Warp warp(resolution_);
+  Warp warp(atlas_.resolution);
   shape.shape(warp);
   warp.write(dir / "warp.exr");
   for (const char* mode : {"--no-refine", ""}) {

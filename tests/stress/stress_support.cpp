@@ -4,7 +4,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -49,14 +51,15 @@ PipelineFiles pipeline_files(const fs::path& dir) {
           dir / "adaptive.gltf", dir / "pass1.exr", dir / "final.exr"};
 }
 
-int run_pipeline(const fs::path& scene, const PipelineFiles& f, int resolution) {
+int run_pipeline(const fs::path& scene, const PipelineFiles& f, int resolution, int relax_steps) {
   const std::string samples = " --samples 8";
   const std::string atlas_size = " --resolution " + std::to_string(resolution);
+  const std::string relax_options = " --dynamic" + (relax_steps > 0 ? " --steps " + std::to_string(relax_steps) : "");
   const std::vector<std::function<bool()>> stages = {
       [&] { return stage("unwrap", quoted(scene) + atlas_size, f.atlas, expect_valid_layout); },
       [&] { return stage("bake", quoted(f.atlas) + samples, f.pass0, expect_valid_lightmap); },
       [&] { return stage("wavelet", quoted(f.pass0) + " --gamma 0.5", f.gradient, expect_valid_gradient); },
-      [&] { return stage("relax", quoted(f.gradient), f.warp, expect_valid_warp); },
+      [&] { return stage("relax", quoted(f.gradient) + relax_options, f.warp, expect_valid_warp); },
       [&] { return stage("remap", quoted(f.atlas) + " " + quoted(f.warp), f.adaptive, expect_valid_layout); },
       [&] { return stage("bake", quoted(f.adaptive) + samples, f.pass1, expect_valid_lightmap); },
       [&] {
@@ -145,6 +148,26 @@ void expect_valid_layout(const fs::path& scene_path) {
     const check::CheckReport report =
         check::check_layout(check::lightmap_layout(scene), check::atlas_check_options(scene.atlas));
     EXPECT_TRUE(report.is_valid()) << scene_path << ": " << report.describe();
+  } catch (const std::exception& error) {
+    ADD_FAILURE() << error.what();
+  }
+}
+
+void print_relax_outcome(const fs::path& warp) {
+  try {
+    const exr::Attributes header = exr::read_exr(warp.string()).attributes;
+    const auto value = [&](const std::string& key) {
+      const auto found = header.find("relax:" + key);
+      return found == header.end() ? std::string("?") : found->second;
+    };
+    const auto scale = [&](const std::string& key) {
+      std::ostringstream text;
+      text << std::setprecision(3) << std::strtod(value(key).c_str(), nullptr);
+      return text.str();
+    };
+    std::cout << "[ stress   ] relax: " << value("steps") << " steps (" << value("level_steps")
+              << " per level, coarsest first), " << (value("converged") == "1" ? "settled" : "not settled")
+              << ", cells " << scale("min_scale") << " to " << scale("max_scale") << " texel²\n";
   } catch (const std::exception& error) {
     ADD_FAILURE() << error.what();
   }

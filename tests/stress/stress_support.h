@@ -40,10 +40,13 @@ struct PipelineFiles {
 PipelineFiles pipeline_files(const fs::path& dir);
 
 /// unwrap → bake → wavelet → relax → remap → bake → compose at
-/// `resolution`², with scripts/lightmap.mk's default options and every
-/// output validated; returns how many of the seven stages succeeded before
-/// the first clean failure.
-int run_pipeline(const fs::path& scene, const PipelineFiles& files, int resolution);
+/// `resolution`², with every output validated; returns how many of the seven
+/// stages succeeded before the first clean failure. The options are
+/// scripts/lightmap.mk's defaults (wavelet --gamma 0.5, relax --dynamic)
+/// but for 8 samples and the d4 filter at every size; `relax_steps` > 0 caps
+/// relax's step budget (relax --steps), for cases about the atlas's size
+/// rather than about relax settling.
+int run_pipeline(const fs::path& scene, const PipelineFiles& files, int resolution, int relax_steps = 0);
 
 /// `path` double-quoted for the shell.
 std::string quoted(const fs::path& path);
@@ -64,6 +67,11 @@ void expect_valid_warp(const fs::path& path);
 /// Checks a scene's lightmap layout with the exact validator (lm::check):
 /// no flipped, degenerate, overlapping or out-of-atlas triangle, padding kept.
 void expect_valid_layout(const fs::path& scene);
+
+/// Prints how relax ended on a warp it wrote (steps, settled or not, the
+/// smallest and largest cell), from the warp's header: the long form's log
+/// shows which cases run relax's whole budget.
+void print_relax_outcome(const fs::path& warp);
 
 /// Mean of channel R over the covered texels (A = 1) of a lightmap.
 double mean_covered_irradiance(const Image& lightmap);
