@@ -202,7 +202,11 @@ def plot(rows, path):
         for stage in [label for _, label in STAGES] + ["total"]:
             points = series(rows, stage, key)
             style = dict(color="k", linewidth=2) if stage == "total" else {}
-            ax.plot([n for n, _ in points], [v for _, v in points], "o-", label=stage, **style)
+            line, = ax.plot([n for n, _ in points], [v for _, v in points], "o-", label=stage, **style)
+            if stage == "relax":
+                capped = [(n, v) for n, v in points if math.isqrt(n) in unsettled(rows)]
+                ax.plot([n for n, _ in capped], [v for _, v in capped], "o", color=line.get_color(),
+                        markerfacecolor="white", label="relax not settled (step budget)" if capped else None)
         # The reference slopes start from the smallest run's total and span every texel count measured.
         texels = sorted({r["texels"] for r in rows})
         totals = series(rows, "total", key)
@@ -229,17 +233,28 @@ def number(value):
     return "–" if value is None else f"{value:.3g}"
 
 
+def unsettled(rows):
+    """Resolutions whose relax spent its step budget without settling: their relax and total times are not the
+    cost of a relaxed warp."""
+    return {r["resolution"] for r in rows if r["stage"] == "relax" and "not settled" in r["note"]}
+
+
 def table(rows, key, header):
-    """Markdown: one row per stage, one column per resolution, then the exponent."""
+    """Markdown: one row per stage, one column per resolution, then the exponents.
+
+    A relax (and total) time of a run whose relax did not settle is starred and left out of the exponents."""
     resolutions = sorted({r["resolution"] for r in rows})
+    capped = unsettled(rows) if key != "peak_rss_mib" else set()
     lines = ["| " + " | ".join([header] + [f"{res}²" for res in resolutions] +
                                ["exponent (fit)", "exponent (last two)"]) + " |",
              "|" + "---|" * (len(resolutions) + 3)]
     for stage in dict.fromkeys(r["stage"] for r in rows):
+        left_out = capped if stage in ("relax", "total") else set()
         by_res = {r["resolution"]: r[key] for r in rows if r["stage"] == stage}
-        points = series(rows, stage, key)
-        lines.append("| " + " | ".join([stage] + [number(by_res.get(res)) for res in resolutions] +
-                                       [number(fitted_exponent(points)), number(exponent(points))]) + " |")
+        points = series([r for r in rows if r["resolution"] not in left_out], stage, key)
+        cells = [number(by_res.get(res)) + ("*" if res in left_out and res in by_res else "") for res in resolutions]
+        lines.append("| " + " | ".join([stage] + cells + [number(fitted_exponent(points)), number(exponent(points))])
+                     + " |")
     return "\n".join(lines)
 
 
@@ -258,7 +273,8 @@ def summary(rows, scene):
     return "\n\n".join([
         f"Scene {scene}.", "\n".join(runs),
         "Exponent: slope of log value against log texels (1 = linear in the texel count), by a least-squares "
-        "fit over every resolution and between the two largest.",
+        "fit over every resolution and between the two largest. * relax spent its step budget without settling: "
+        "that time is left out of relax's and the total's exponents.",
         table(rows, "wall_s", "wall s"), table(rows, "cpu_s", "CPU s"), table(rows, "peak_rss_mib", "peak MiB")]) + "\n"
 
 
