@@ -32,7 +32,8 @@ Rows of resolutions not run this time are kept from the CSV already in
   scripts/bench/stage_scaling.py --resolutions 2048 --from-stage relax
 
 keeps unwrap, bake and wavelet of --work/demo-2048 and re-runs relax and
-every stage after it (their inputs change with relax's warp). --relax-steps N
+every stage after it (their inputs change with relax's warp); --resolutions=
+runs nothing and rewrites the table and the plot from the CSV. --relax-steps N
 caps relax's step budget (relax --steps; default 100 000), so that a slow
 relax still ends with a warp (not settled) and the stages after it get figures.
 On 2026-12-13, session 4's relax on the demo's gradient took 250 s CPU at

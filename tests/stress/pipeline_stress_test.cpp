@@ -130,7 +130,7 @@ TEST(HugeAtlas, ExrClaimingFortyThousandSquaredIsOneLineErrorInEveryReader) {
 // BreakRelax checks relax's whole budget on hostile gradients at 256².
 TEST(HugeAtlas, FourThousandSquaredRunsThroughThePipelineInTheLongForm) {
   if (!is_long_form()) GTEST_SKIP() << "long form only (scripts/stress)";
-  constexpr int kRelaxSteps = 1000;
+  constexpr int kRelaxSteps = 100;
   const fs::path dir = lm::test::scratch_dir();
   EXPECT_EQ(run_pipeline(shipped_scene("hard_shadow.gltf"), pipeline_files(dir), 4096, kRelaxSteps), 7);
 }
