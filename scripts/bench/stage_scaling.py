@@ -38,7 +38,8 @@ caps relax's step budget (relax --steps; default 100 000), so that a slow
 relax still ends with a warp (not settled) and the stages after it get figures.
 On 2026-12-13, session 4's relax on the demo's gradient took 250 s CPU at
 1024^2 with d4 (load 9-14); with d16 (the filter rule from 768^2) session 5's
-took 511 s CPU (idle).
+took 494 s CPU (load 4-6), and at 2048^2 it had not settled after 1500 steps
+and 931 s CPU (--relax-steps 1500, load 4-7).
 """
 import argparse
 import csv
