@@ -118,6 +118,10 @@ double residual(const Sample& sample, const Texels<float>& x) {
 
 }  // namespace
 
+bool is_blended(const SeamEdge& seam, const SeamSearch& search) {
+  return seam.crease_deg <= search.max_crease_deg + 1e-9;
+}
+
 std::vector<SeamEdge> find_seams(const scene::Scene& scene, const SeamSearch& search) {
   VertexCloud cloud;
   std::vector<std::array<std::size_t, 3>> triangles;
@@ -169,9 +173,9 @@ std::vector<SeamEdge> find_seams(const scene::Scene& scene, const SeamSearch& se
     while (j < edges.size() && edges[j].key_from == edges[i].key_from && edges[j].key_to == edges[i].key_to) ++j;
     if (j - i == 2) {
       const EdgeRecord &a = edges[i], &b = edges[i + 1];
-      const SeamEdge seam{cloud.uv[a.from], cloud.uv[a.to], cloud.uv[b.from], cloud.uv[b.to]};
+      const SeamEdge seam{cloud.uv[a.from], cloud.uv[a.to], cloud.uv[b.from], cloud.uv[b.to], crease_deg(a, b)};
       const bool is_split = (seam.a0 - seam.b0).norm() > kSameUv || (seam.a1 - seam.b1).norm() > kSameUv;
-      if (is_split && crease_deg(a, b) <= search.max_crease_deg + 1e-9) seams.push_back(seam);
+      if (is_split && is_blended(seam, search)) seams.push_back(seam);
     }
     i = j;
   }

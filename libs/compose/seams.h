@@ -32,6 +32,7 @@ namespace lm::compose {
 struct SeamEdge {
   Eigen::Vector2d a0, a1;
   Eigen::Vector2d b0, b1;
+  double crease_deg = 0.0;  ///< angle between the normals of its two triangles
 };
 
 struct SeamSearch {
@@ -45,9 +46,13 @@ struct SeamSearch {
   double max_crease_deg = 30.0;
 };
 
-/// The seams of the receivers of `scene` (meshes with lightmap UVs). Only
-/// edges shared by exactly two triangles are paired (non-manifold edges are
-/// skipped). Sorted, so the order depends on the scene only.
+/// Whether `search` blends `seam` (its crease is not sharper than asked).
+bool is_blended(const SeamEdge& seam, const SeamSearch& search);
+
+/// The seams of the receivers of `scene` (meshes with lightmap UVs) that
+/// `search` blends. Only edges shared by exactly two triangles are paired
+/// (non-manifold edges are skipped). Sorted, so the order depends on the
+/// scene only.
 std::vector<SeamEdge> find_seams(const scene::Scene& scene, const SeamSearch& search = {});
 
 struct SeamOptions {

@@ -1,5 +1,6 @@
 // compose: combine effect layers into the final lightmap, fill the gutter,
 // blend UV seams, smooth, and write a half EXR plus an sRGB PNG preview.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -75,10 +76,13 @@ lm::scene::Scene read_layout(const Args& args, const lm::Image& image) {
 // is news only when the angle was asked for.
 void blend_layout_seams(const Args& args, const lm::scene::Scene& scene, lm::Image& image,
                         lm::exr::Attributes& attributes) {
-  const std::vector<lm::compose::SeamEdge> seams = lm::compose::find_seams(scene, args.search);
   lm::compose::SeamSearch every_seam = args.search;
   every_seam.max_crease_deg = 180.0;
-  const std::size_t creases = lm::compose::find_seams(scene, every_seam).size() - seams.size();
+  std::vector<lm::compose::SeamEdge> seams = lm::compose::find_seams(scene, every_seam);
+  const auto creases_begin = std::stable_partition(
+      seams.begin(), seams.end(), [&](const lm::compose::SeamEdge& s) { return lm::compose::is_blended(s, args.search); });
+  const std::size_t creases = std::size_t(seams.end() - creases_begin);
+  seams.erase(creases_begin, seams.end());
   const lm::compose::SeamBlend blend = lm::compose::blend_seams(image, seams, args.seam);
   image = blend.image;
   char mismatch[64];
