@@ -17,25 +17,31 @@ std::vector<double> displacement_texels(const WarpGrid& warp) {
   return d;
 }
 
-// kept = min(1, min over nodes m of limit[m] + path cost from m), where a
-// step between neighbours (8-connected, length ℓ texels) costs
-// ℓ·kDampingShearTexels / (larger displacement of the two): the fraction
-// then changes by at most that much per step, so damping shifts neighbours
-// against each other by at most kDampingShearTexels·ℓ. Dijkstra from every
-// node whose limit is below 1; the distances, hence the result, do not depend
-// on the order in which ties are taken.
-std::vector<double> spread(const WarpGrid& warp, const std::vector<double>& limit) {
-  const std::vector<double> d = displacement_texels(warp);
-  std::vector<double> kept(limit.size(), 1.0);
+// Lowers `kept` to min(kept, limit[n] + path cost from n) for the nodes n
+// whose limit was just lowered, where a step between neighbours
+// (8-connected, length ℓ texels) costs ℓ·kDampingShearTexels / (larger
+// displacement of the two): the fraction then changes by at most that much
+// per step, so damping shifts neighbours against each other by at most
+// kDampingShearTexels·ℓ. Limits only fall, so starting from the kept field
+// of the limits before gives kept = min(1, min over all nodes m of limit[m]
+// + path cost from m), the same field a Dijkstra from every limited node
+// gives: with positive steps that field is the one fixed point of
+// kept[m] = min(limit[m], min over neighbours n of kept[n] + step), in
+// floating point as well, so neither the seeds nor the order in which ties
+// are taken change a bit of it.
+void lower_kept(const WarpGrid& warp, Damping& damping, const std::vector<std::uint32_t>& lowered) {
+  const std::vector<double>& d = damping.displacement;
+  std::vector<double>& kept = damping.kept;
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  for (std::size_t n = 0; n < limit.size(); ++n) {
-    if (limit[n] < 1.0) {
-      kept[n] = limit[n];
-      queue.push({limit[n], std::uint32_t(n)});
+  for (const std::uint32_t n : lowered) {
+    if (damping.limit[n] < kept[n]) {
+      kept[n] = damping.limit[n];
+      queue.push({kept[n], n});
     }
   }
   const int row = warp.width + 1;
+  const double diagonal = std::hypot(1.0, 1.0);
   while (!queue.empty()) {
     const auto [value, n] = queue.top();
     queue.pop();
@@ -47,7 +53,8 @@ std::vector<double> spread(const WarpGrid& warp, const std::vector<double>& limi
         if ((di == 0 && dj == 0) || x < 0 || y < 0 || x > warp.width || y > warp.height) continue;
         const std::size_t m = warp.node_index(x, y);
         const double largest = std::max(d[n], d[m]);
-        const double step = largest == 0.0 ? 1.0 : std::hypot(di, dj) * kDampingShearTexels / largest;
+        const double length = di != 0 && dj != 0 ? diagonal : 1.0;
+        const double step = largest == 0.0 ? 1.0 : length * kDampingShearTexels / largest;
         const double candidate = value + step;
         if (candidate < kept[m]) {
           kept[m] = candidate;
@@ -56,7 +63,6 @@ std::vector<double> spread(const WarpGrid& warp, const std::vector<double>& limi
       }
     }
   }
-  return kept;
 }
 
 }  // namespace
@@ -65,6 +71,7 @@ Damping no_damping(const WarpGrid& warp) {
   Damping d;
   d.limit.assign(warp.du.size(), 1.0);
   d.kept = d.limit;
+  d.displacement = displacement_texels(warp);
   return d;
 }
 
@@ -79,15 +86,15 @@ bool damp_around(Damping& damping, const WarpGrid& warp, const std::vector<UvBox
       for (int i = i0; i <= i1; ++i) marked[warp.node_index(i, j)] = 1;
     }
   }
-  bool changed = false;
+  std::vector<std::uint32_t> lowered;
   for (std::size_t n = 0; n < marked.size(); ++n) {
     double& limit = damping.limit[n];
     if (!marked[n] || limit == 0.0) continue;
     limit = 0.5 * limit < kLeastDamping ? 0.0 : 0.5 * limit;
-    changed = true;
+    lowered.push_back(std::uint32_t(n));
   }
-  if (changed) damping.kept = spread(warp, damping.limit);
-  return changed;
+  lower_kept(warp, damping, lowered);
+  return !lowered.empty();
 }
 
 WarpGrid damped_warp(const WarpGrid& warp, const Damping& damping) {

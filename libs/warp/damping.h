@@ -39,13 +39,16 @@ struct Damping {
   /// Per node: the fraction kept, the largest field under `limit` that
   /// changes by at most kDampingShearTexels / |displacement| per node step.
   std::vector<double> kept;
+  /// Per node: the length of its displacement, texels.
+  std::vector<double> displacement;
 };
 
 /// No damping: every node keeps its whole displacement.
 Damping no_damping(const WarpGrid& warp);
 
 /// Halves the limit of every node within one texel of a box (to 0 once it
-/// would fall below kLeastDamping) and spreads the new limits into `kept`.
+/// would fall below kLeastDamping) and spreads the new limits into `kept`
+/// (from the nodes whose limit fell: the rest of `kept` is still right).
 /// Returns false when no such node had anything left to give up.
 bool damp_around(Damping& damping, const WarpGrid& warp, const std::vector<UvBox>& boxes);
 
