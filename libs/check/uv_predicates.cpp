@@ -7,6 +7,28 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 namespace lm::check {
+
+// The distance along the segment is convex and piecewise linear in t, so
+// its minimum is at an end or where |dx(t)| = |dy(t)|.
+double point_segment_linf(const Uv& p, const Uv& a, const Uv& b) {
+  const Uv d = b - a;
+  const Uv w = p - a;
+  auto at = [&](double t) {
+    const Uv r = w - t * d;
+    return std::max(std::abs(r.x()), std::abs(r.y()));
+  };
+  double best = std::min(at(0.0), at(1.0));
+  // w.x - t d.x = ±(w.y - t d.y)  =>  t = (w.x ∓ w.y) / (d.x ∓ d.y)
+  for (double s : {1.0, -1.0}) {
+    const double den = d.x() - s * d.y();
+    if (den != 0.0) {
+      const double t = (w.x() - s * w.y()) / den;
+      if (t > 0.0 && t < 1.0) best = std::min(best, at(t));
+    }
+  }
+  return best;
+}
+
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -36,28 +58,6 @@ bool an_edge_of_a_separates(const std::array<Point, 3>& a, int sa, const std::ar
     if (separates) return true;
   }
   return false;
-}
-
-// L∞ distance from point p to segment [a, b] (already scaled): the distance
-// along the segment is convex and piecewise linear in t, so its minimum is at
-// an end or where |dx(t)| = |dy(t)|.
-double point_segment_linf(const Uv& p, const Uv& a, const Uv& b) {
-  const Uv d = b - a;
-  const Uv w = p - a;
-  auto at = [&](double t) {
-    const Uv r = w - t * d;
-    return std::max(std::abs(r.x()), std::abs(r.y()));
-  };
-  double best = std::min(at(0.0), at(1.0));
-  // w.x - t d.x = ±(w.y - t d.y)  =>  t = (w.x ∓ w.y) / (d.x ∓ d.y)
-  for (double s : {1.0, -1.0}) {
-    const double den = d.x() - s * d.y();
-    if (den != 0.0) {
-      const double t = (w.x() - s * w.y()) / den;
-      if (t > 0.0 && t < 1.0) best = std::min(best, at(t));
-    }
-  }
-  return best;
 }
 
 bool point_in_closed_triangle(const Point& p, const std::array<Point, 3>& t, int st) {

@@ -29,6 +29,9 @@ bool interiors_overlap(const UvTriangle& a, const UvTriangle& b);
 /// same side of the edge (exact).
 bool folds_over_shared_edge(const Uv& p, const Uv& q, const Uv& a, const Uv& b);
 
+/// Chebyshev (L∞) distance from point p to the segment [a, b].
+double point_segment_linf(const Uv& p, const Uv& a, const Uv& b);
+
 /// Chebyshev (L∞) distance between two closed triangles after scaling u by
 /// `sx` and v by `sy` (texels per unit UV), 0 when they intersect. Computed
 /// in double precision: the closest pair of two convex polygons always has

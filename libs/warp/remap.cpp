@@ -170,8 +170,8 @@ check::CheckOptions layout_check_options(const scene::Scene& scene, const WarpGr
   return options;
 }
 
-// Refines (when asked), maps, checks and damps in rounds until the layout
-// validates or nothing more can be mended; the result may be invalid.
+}  // namespace
+
 RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const RemapOptions& options) {
   RemapResult result;
   result.scene = scene;
@@ -230,8 +230,6 @@ RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const 
   if (report.validation.is_valid()) report.density = density_change(s, old);
   return result;
 }
-
-}  // namespace
 
 Eigen::Vector2d remapped_uv(const WarpGrid& warp, const Eigen::Vector2d& uv) {
   const Eigen::Vector2d w = warp.map(uv);

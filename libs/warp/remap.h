@@ -66,6 +66,12 @@ struct RemapResult {
 /// file). A coordinate the warp leaves in place stays bit for bit.
 Eigen::Vector2d remapped_uv(const WarpGrid& warp, const Eigen::Vector2d& uv);
 
+/// What remap_scene does before its verdict: refines (when asked), maps,
+/// checks and damps in rounds until the layout validates, nothing more can
+/// be mended or `options.max_rounds` is reached (0: the undamped warp's
+/// first round only); the result may be invalid (report.validation says).
+RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const RemapOptions& options);
+
 /// Remaps every mesh of `scene` that has lightmap UVs through `warp`, whose
 /// cells are the atlas texels (the caller checks the resolution). Throws
 /// lm::Error("<scene.source_path>: ...") when the remapped layout does not

@@ -51,7 +51,7 @@ class StressAtlas : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     // One folder per process: ctest runs the cases of this suite side by side.
-    dir_ = fs::temp_directory_path() / "lm-tests" / ("StressAtlas-" + std::to_string(::getpid()));
+    dir_ = lm::test::scratch_root() / ("StressAtlas-" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     atlas_ = make_stress_atlas(dir_, sized(64, 256));

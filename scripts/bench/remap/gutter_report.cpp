@@ -19,13 +19,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
 #include "check/layout_check.h"
+#include "check/uv_predicates.h"
 #include "exr/exr_io.h"
 #include "scene/scene_io.h"
-#include "warp/refine.h"
 #include "warp/remap.h"
 #include "warp/warp_grid.h"
 
@@ -62,27 +63,10 @@ std::vector<int> texel_charts(const Image& gradient) {
   return id;
 }
 
-// Chebyshev distance from p to segment ab: max(|dx|, |dy|) is convex and
-// piecewise linear in the segment parameter, so its least value is at an
-// end or where dx, dy or dx ± dy vanish.
-double linf_point_segment(const Point& p, const Point& a, const Point& b) {
-  const Point d = b - a, r = a - p;
-  std::vector<double> ts = {0.0, 1.0};
-  auto root = [&](double value, double slope) {
-    if (slope != 0.0) ts.push_back(std::clamp(-value / slope, 0.0, 1.0));
-  };
-  root(r.x(), d.x());
-  root(r.y(), d.y());
-  root(r.x() - r.y(), d.x() - d.y());
-  root(r.x() + r.y(), d.x() + d.y());
-  double best = INFINITY;
-  for (double t : ts) best = std::min(best, (r + t * d).cwiseAbs().maxCoeff());
-  return best;
-}
-
 double linf_segments(const Point& a, const Point& b, const Point& c, const Point& d) {
-  return std::min({linf_point_segment(a, c, d), linf_point_segment(b, c, d), linf_point_segment(c, a, b),
-                   linf_point_segment(d, a, b)});
+  using check::point_segment_linf;
+  return std::min({point_segment_linf(a, c, d), point_segment_linf(b, c, d), point_segment_linf(c, a, b),
+                   point_segment_linf(d, a, b)});
 }
 
 struct Crossing {
@@ -150,7 +134,17 @@ double quantile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, std::size_t(q * double(v.size())))];
 }
 
-void print(const char* key, double value) { std::printf("%s %.4g\n", key, value); }
+void print(const std::string& key, double value) { std::printf("%s %.4g\n", key.c_str(), value); }
+
+struct Quantile {
+  const char* name;
+  double q;
+};
+
+// `prefix`_name lines, one per quantile of `values`.
+void print_quantiles(const std::string& prefix, const std::vector<double>& values, std::initializer_list<Quantile> qs) {
+  for (const Quantile& q : qs) print(prefix + "_" + q.name, quantile(values, q.q));
+}
 
 void report_crossings(const std::vector<Crossing>& all, int padding) {
   std::vector<double> gap, tilt, tilt_short, shear, shear_short, across_short, cell_short, edge_short;
@@ -172,58 +166,32 @@ void report_crossings(const std::vector<Crossing>& all, int padding) {
   }
   print("crossings", double(all.size()));
   print("tight_crossings", double(gap.size()));
-  print("tight_gap_min", quantile(gap, 0.0));
-  print("tight_gap_p05", quantile(gap, 0.05));
-  print("tight_gap_median", quantile(gap, 0.5));
-  print("tight_shear_median", quantile(shear, 0.5));
-  print("tight_shear_p95", quantile(shear, 0.95));
-  print("tight_tilt_median", quantile(tilt, 0.5));
-  print("tight_tilt_p95", quantile(tilt, 0.95));
-  print("tight_tilt_p99", quantile(tilt, 0.99));
-  print("tight_tilt_max", quantile(tilt, 1.0));
+  print_quantiles("tight_gap", gap, {{"min", 0.0}, {"p05", 0.05}, {"median", 0.5}});
+  print_quantiles("tight_shear", shear, {{"median", 0.5}, {"p95", 0.95}});
+  print_quantiles("tight_tilt", tilt, {{"median", 0.5}, {"p95", 0.95}, {"p99", 0.99}, {"max", 1.0}});
   print("short_crossings", double(short_count));
   print("short_fraction", gap.empty() ? 0.0 : double(short_count) / double(gap.size()));
-  print("short_across_median", quantile(across_short, 0.5));
-  print("short_least_cell_median", quantile(cell_short, 0.5));
-  print("short_least_cell_min", quantile(cell_short, 0.0));
-  print("short_least_edge_median", quantile(edge_short, 0.5));
-  print("short_shear_median", quantile(shear_short, 0.5));
-  print("short_tilt_median", quantile(tilt_short, 0.5));
+  print_quantiles("short_across", across_short, {{"median", 0.5}});
+  print_quantiles("short_least_cell", cell_short, {{"median", 0.5}, {"min", 0.0}});
+  print_quantiles("short_least_edge", edge_short, {{"median", 0.5}});
+  print_quantiles("short_shear", shear_short, {{"median", 0.5}});
+  print_quantiles("short_tilt", tilt_short, {{"median", 0.5}});
   print("short_cells_narrower_than_their_edges_say", double(sheared_past));
 }
 
-std::vector<check::UvMesh> views(const scene::Scene& s) {
-  std::vector<check::UvMesh> v(s.meshes.size());
-  for (std::size_t i = 0; i < s.meshes.size(); ++i)
-    if (s.meshes[i].has_lightmap_uvs()) v[i] = check::UvMesh{&s.meshes[i].UV1, &s.meshes[i].F, nullptr};
-  return v;
-}
-
-// The first round of remap with the undamped warp: refined for it, mapped, checked.
+// The first round of remap with the undamped warp (remap_rounds with no
+// round of mending): charts closer than the padding, where the first few
+// pairs lie (their first corners, texels of the new layout), what else fails.
 void report_first_round(const scene::Scene& atlas, const warp::WarpGrid& w) {
-  scene::Scene s = atlas;
-  std::vector<scene::Mesh> atlas_refined;
-  for (scene::Mesh& m : s.meshes) {
-    if (m.has_lightmap_uvs()) {
-      warp::RefineResult r = warp::refine_for_warp(m, w, warp::RefineOptions{});
-      if (r.splits > 0) m = std::move(r.mesh);
-    }
-    atlas_refined.push_back(m);
-    if (!m.has_lightmap_uvs()) continue;
-    for (Eigen::Index v = 0; v < m.UV1.rows(); ++v)
-      m.UV1.row(v) = warp::remapped_uv(w, m.UV1.row(v).transpose()).transpose();
-  }
-  check::CheckOptions o;
-  o.width = w.width;
-  o.height = w.height;
-  o.padding = atlas.atlas.padding;
-  const check::CheckReport r = check::check_layout(views(s), o);
+  warp::RemapOptions first_round;
+  first_round.max_rounds = 0;
+  const warp::RemapResult round = warp::remap_rounds(atlas, w, first_round);
+  const check::CheckReport& r = round.report.validation;
   print("undamped_too_close_pairs", double(r.too_close.size()));
-  // Where the first few pairs lie, in texels of the old layout (their first corners).
   for (std::size_t k = 0; k < std::min<std::size_t>(r.too_close.size(), 12); ++k) {
     const check::TrianglePair& p = r.too_close[k];
     auto corner = [&](const check::TriangleRef& t) {
-      const scene::Mesh& m = atlas_refined[std::size_t(t.mesh)];
+      const scene::Mesh& m = round.scene.meshes[std::size_t(t.mesh)];
       return Point(m.UV1(m.F(t.triangle, 0), 0) * w.width, m.UV1(m.F(t.triangle, 0), 1) * w.height);
     };
     const Point a = corner(p.a), b = corner(p.b);
