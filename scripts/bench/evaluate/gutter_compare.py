@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """Several relax binaries on the same gradients, through this tree's remap, bake and evaluate (issues #5/#8).
 
-  scripts/bench/evaluate/gutter_compare.py --relax 60e1e49=/work/wt/q6_60e1e49/build/bin/relax \\
-      --relax main=/work/wt/q6_e891222/build/bin/relax --relax this=build/bin/relax \\
+  scripts/bench/evaluate/gutter_compare.py --relax 60e1e49=TREE_60e1e49/build/bin/relax \\
+      --relax e891222=TREE_e891222/build/bin/relax --relax this=build/bin/relax \\
       --scenes demo,hard_shadow --results docs/benchmarks/session6_quality
 
+(TREE_x: a worktree detached at commit x, e.g. `git worktree add --detach TREE x`, with relax built.)
 For every LABEL=RELAX: a folder of this tree's tools (--bin) with `relax` replaced by RELAX, then
 pipeline_bench.py at RESOLUTION, K = 1, against the standard sweep of --sweep (unwrap, bake and
 wavelet are this tree's, so every relax gets the same gradient), then remap_gutter_report on the
