@@ -16,9 +16,6 @@ namespace {
 // rounding the nodes to the float a warp EXR stores, and its area stays in
 // bounds (or at least does not move further out of them).
 constexpr double kSafeMargin = 1e-3;  // smallest corner altitude, in rest cell sides
-// A step keeps gutter cells this much wider than validation asks: the EXR's
-// floats move a node by up to ~10⁻⁴ texel at 4096².
-constexpr double kGutterWidthRoom = 0.01;
 
 double harmonic(double a, double b) { return 2.0 * a * b / (a + b); }
 
@@ -60,12 +57,13 @@ bool Automaton::cell_passes(const Shape& s, std::size_t c) const {
 }
 
 // Gutter cells between charts keep the width bilinear filtering needs: no
-// move may squeeze such a rigid cell across its gutter below kMinGutterWidth of a nominal cell side
-// (a cell that starts narrower may only widen). The springs alone cannot
-// promise this where a row's charts want more room than the row has.
+// move may squeeze such a cell across its gutter below its kept extent
+// (Lattice::keep_h/v; a cell that starts narrower may only widen). The
+// springs alone cannot promise this where a row's charts want more room
+// than the row has.
 bool Automaton::keeps_gutter_width(const Shape& s, std::size_t c) const {
-  const double least = (kMinGutterWidth + kGutterWidthRoom) * std::sqrt(L_.nominal_area);
-  const bool narrow_h = L_.between_h[c] && s.width_h() < least, narrow_v = L_.between_v[c] && s.width_v() < least;
+  const double side = std::sqrt(L_.nominal_area);
+  const bool narrow_h = s.width_h() < L_.keep_h[c] * side, narrow_v = s.width_v() < L_.keep_v[c] * side;
   if (!narrow_h && !narrow_v) return true;
   // Narrow, but a cell that starts narrower may still widen.
   const int i = int(c % std::size_t(L_.W)), j = int(c / std::size_t(L_.W));

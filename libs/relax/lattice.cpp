@@ -15,7 +15,7 @@ namespace {
 struct CellSprings {
   double mass_h = 1, mass_v = 1;
   bool rigid_h = false, rigid_v = false;
-  bool between_h = false, between_v = false;
+  bool between_h = false, between_v = false;  // keeps chart texels apart across (h) / down (v)
   bool chart = false;
   double energy[4] = {0, 0, 0, 0};  // N, E, S, W
 };
@@ -88,8 +88,10 @@ CellSprings gutter_springs(const Gradient& g, const RelaxOptions& o, int x, int 
   }
   s.mass_h = along_h / count;
   s.mass_v = along_v / count;
-  s.between_h = s.rigid_h && between_charts(g, o.padding, x, y, true);
-  s.between_v = s.rigid_v && between_charts(g, o.padding, x, y, false);
+  s.between_h = between_charts(g, o.padding, x, y, true);
+  s.between_v = between_charts(g, o.padding, x, y, false);
+  s.rigid_h = s.rigid_h || s.between_h;
+  s.rigid_v = s.rigid_v || s.between_v;
   return s;
 }
 
@@ -108,8 +110,8 @@ void allocate_cells(Lattice& L, double spring) {
   L.comp_v.assign(cells, spring);
   L.rigid_h.assign(cells, 0);
   L.rigid_v.assign(cells, 0);
-  L.between_h.assign(cells, 0);
-  L.between_v.assign(cells, 0);
+  L.keep_h.assign(cells, 0.0f);
+  L.keep_v.assign(cells, 0.0f);
 }
 
 }  // namespace
@@ -141,8 +143,8 @@ Lattice fine_lattice(const Gradient& g, const RelaxOptions& o) {
       mass_v[c] = s.mass_v;
       L.rigid_h[c] = s.rigid_h;
       L.rigid_v[c] = s.rigid_v;
-      L.between_h[c] = s.between_h;
-      L.between_v[c] = s.between_v;
+      L.keep_h[c] = s.between_h ? float(kKeptGutterWidth) : 0.0f;
+      L.keep_v[c] = s.between_v ? float(kKeptGutterWidth) : 0.0f;
       if (in_ring || !s.chart) continue;
       L.chart[c] = 1;
       if (L.channels == 1) {

@@ -19,6 +19,12 @@ namespace lm::relax::detail {
 /// pages costs seconds of kernel time on this suite's machines (core/texels.h).
 using Field = Texels<double>;
 
+/// The extent the automaton keeps across a gutter cell between charts, in
+/// rest cell sides: validate's kMinGutterWidth and room for the float
+/// rounding of the warp EXR (a node moves by up to ~10⁻⁴ texel at 4096²).
+inline constexpr double kGutterWidthRoom = 0.01;
+inline constexpr double kKeptGutterWidth = kMinGutterWidth + kGutterWidthRoom;
+
 /// Which coordinates of a node are held.
 enum NodeKind : std::uint8_t { kFree = 0, kHoldX = 1, kHoldY = 2, kHeld = 3 };
 
@@ -38,11 +44,14 @@ struct Lattice {
 
   /// Springs set at start (docs/relax.md §1): zero rest length, so a cell's
   /// extent across (h) and down (v) is in proportion to its compliance.
-  /// Rigid cells are gutter whose extent across is kept (fit_gutter_springs);
-  /// where chart texels lie on both sides of it across (between_h/v) the
-  /// extent is also guaranteed (kMinGutterWidth): it keeps them apart.
+  /// Rigid cells are gutter whose extent across is kept (fit_gutter_springs).
   Field comp_h, comp_v;
-  std::vector<std::uint8_t> rigid_h, rigid_v, between_h, between_v;
+  std::vector<std::uint8_t> rigid_h, rigid_v;
+  /// Where a gutter cell keeps chart texels apart (docs/relax.md §4), the
+  /// least extent across (h) and down (v) the automaton lets it take, in
+  /// rest cell sides: kKeptGutterWidth, or what the fitted springs reach
+  /// where that is less. 0: none is guaranteed.
+  std::vector<float> keep_h, keep_v;
   /// Per-edge stiffness derived from the cells: horizontal edges W×(H+1)
   /// (edge (i, j) joins nodes (i, j), (i+1, j)), vertical edges (W+1)×H.
   Field eh_w, ev_w;

@@ -126,6 +126,7 @@ TEST(GutterFit, EveryGutterCellKeepsItsExtentAcross) {
   ASSERT_GT(gutter, 100);
   EXPECT_GT(close, 0.95 * gutter);
   EXPECT_GE(least, kMinGutterWidth);
+  EXPECT_EQ(fit.lowered, 0);  // every kept extent is reached
 }
 
 }  // namespace

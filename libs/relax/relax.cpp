@@ -210,16 +210,18 @@ RelaxResult relax(const Gradient& g, const RelaxOptions& o) {
     r.u[n] = x[n] / W;
     r.v[n] = y[n] / H;
   }
-  r.rigid_h.resize(std::size_t(W) * std::size_t(H));
-  r.rigid_v.resize(r.rigid_h.size());
-  r.cell_energy.assign(r.rigid_h.size(), 0.0);
+  r.gutter_h.assign(std::size_t(W) * std::size_t(H), 0.0f);
+  r.gutter_v.assign(r.gutter_h.size(), 0.0f);
+  r.cell_energy.assign(r.gutter_h.size(), 0.0);
+  r.gutters_lowered = fit.lowered;
+  r.least_gutter = fit.least_kept - detail::kGutterWidthRoom;
   r.min_scale = std::numeric_limits<double>::infinity();
   r.max_scale = 0.0;
   for (int j = 0; j < H; ++j)
     for (int i = 0; i < W; ++i) {
       const std::size_t c = std::size_t(j) * std::size_t(W) + std::size_t(i), m = f.cell(i + ring, j + ring);
-      r.rigid_h[c] = f.between_h[m];
-      r.rigid_v[c] = f.between_v[m];
+      if (f.keep_h[m] > 0.0f) r.gutter_h[c] = float(f.keep_h[m] - detail::kGutterWidthRoom);
+      if (f.keep_v[m] > 0.0f) r.gutter_v[c] = float(f.keep_v[m] - detail::kGutterWidthRoom);
       for (int k = 0; k < f.channels; ++k) r.cell_energy[c] += f.energy[std::size_t(k) * f.cells() + m];
       auto at = [&](int a, int b) { return std::size_t(b) * std::size_t(W + 1) + std::size_t(a); };
       const std::size_t p0 = at(i, j), p1 = at(i + 1, j), p2 = at(i + 1, j + 1), p3 = at(i, j + 1);

@@ -38,6 +38,11 @@ struct Gradient {
   std::vector<std::uint8_t> chart;              ///< 1 chart texel, 0 gutter or empty
 };
 
+/// Gutter cells between charts keep at least this extent across their
+/// gutter, texels, where the gutter springs reach it (validate); the springs
+/// aim at RelaxOptions::gutter_width.
+inline constexpr double kMinGutterWidth = 0.75;
+
 struct RelaxOptions {
   int max_steps = 100000;      ///< step budget (all levels together)
   double epsilon = 1e-3;       ///< stop when the largest neighbour density difference is below
@@ -65,7 +70,12 @@ struct RelaxResult {
   int width = 0;   ///< cells across (= gradient width)
   int height = 0;  ///< cells down
   std::vector<double> u, v;  ///< (width+1)·(height+1) node positions in [0, 1], row-major
-  std::vector<std::uint8_t> rigid_h, rigid_v;  ///< gutter cells between charts, whose width / height is kept
+  /// Per cell, the least width (height) a gutter cell between charts keeps,
+  /// texels (validate): kMinGutterWidth, or less where the gutter springs
+  /// could not widen the cell that far (docs/relax.md §4); 0: none.
+  std::vector<float> gutter_h, gutter_v;
+  int gutters_lowered = 0;     ///< gutter extents kept below kMinGutterWidth
+  double least_gutter = kMinGutterWidth;  ///< the least of gutter_h, gutter_v where > 0, texels
   int steps = 0;             ///< steps done, all levels
   int solver_iterations = 0; ///< conjugate-gradient iterations of the spring solves (multires)
   double residual = 0.0;     ///< final largest neighbour density difference
@@ -94,9 +104,6 @@ RelaxResult relax(const Gradient& gradient, const RelaxOptions& options);
 /// violation.
 void validate(const RelaxResult& result, Boundary boundary, const std::string& path);
 
-/// Gutter cells keep at least this extent across their gutter, texels
-/// (validate); the gutter springs aim at RelaxOptions::gutter_width.
-inline constexpr double kMinGutterWidth = 0.75;
 
 /// The warp EXR image: (W+1)×(H+1) texels, channels u and v.
 Image warp_image(const RelaxResult& result);

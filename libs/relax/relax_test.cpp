@@ -406,9 +406,11 @@ TEST(Validate, RejectsInvertedCellsNodesOffTheBorderAndThinGutters) {
   bad.u[5 * 5 - 1] = 0.99;  // a corner moved
   EXPECT_THROW(validate(bad, Boundary::Same, "w.exr"), Error);
   bad = r;
-  bad.rigid_h[1 * 4 + 1] = 1;
+  bad.gutter_h[1 * 4 + 1] = float(kMinGutterWidth);
   bad.u[1 * 5 + 2] = 0.30, bad.u[2 * 5 + 2] = 0.30;  // gutter cell (1, 1) squeezed to 0.2 texel
   EXPECT_THROW(validate(bad, Boundary::Special, "w.exr"), Error);
+  bad.gutter_h[1 * 4 + 1] = 0.15f;  // where the springs could not keep more, 0.2 texel is kept
+  EXPECT_NO_THROW(validate(bad, Boundary::Special, "w.exr"));
 }
 
 TEST(Gradient, RejectsMissingChannelsAndBadEnergies) {

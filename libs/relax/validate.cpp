@@ -46,10 +46,8 @@ void validate(const RelaxResult& r, Boundary boundary, const std::string& path) 
       auto length = [&](int a, int b) {
         return std::hypot((p[b].x() - p[a].x()) * W, (p[b].y() - p[a].y()) * H);
       };
-      if (r.rigid_h[c] && std::min(length(0, 1), length(3, 2)) < kMinGutterWidth)
-        fail("gutter cell " + at(i, j) + " lost its width");
-      if (r.rigid_v[c] && std::min(length(0, 3), length(1, 2)) < kMinGutterWidth)
-        fail("gutter cell " + at(i, j) + " lost its height");
+      if (std::min(length(0, 1), length(3, 2)) < r.gutter_h[c]) fail("gutter cell " + at(i, j) + " lost its width");
+      if (std::min(length(0, 3), length(1, 2)) < r.gutter_v[c]) fail("gutter cell " + at(i, j) + " lost its height");
     }
 }
 

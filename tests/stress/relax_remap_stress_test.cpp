@@ -278,4 +278,16 @@ TEST(RealGradient, GutterCellsTheFitCannotWidenDoNotStallRelax) {
   EXPECT_LE(std::stoi(header.at("relax:steps")), 20);
 }
 
+// A real gradient (hard_shadow's third pass at 512²) whose narrow gutter
+// runs made the placement hold back nine nodes in ten and the steps creep
+// for 13 478 steps; now every extent the fit reaches is kept and it settles.
+TEST(RealGradient, NarrowGutterRunsDoNotCascadeThePlacement) {
+  const fs::path warp = relax_finding("relax-narrow-gutter-hard-shadow-512");
+  if (::testing::Test::HasFailure()) return;
+  const lm::exr::Attributes header = lm::exr::read_exr(warp.string()).attributes;
+  EXPECT_EQ(header.at("relax:converged"), "1");
+  EXPECT_LE(std::stoi(header.at("relax:steps")), 20);
+  EXPECT_GT(std::stoi(header.at("relax:gutters_lowered")), 0);
+}
+
 }  // namespace

@@ -94,6 +94,8 @@ void run_relax(Args& a) {
   attributes["relax:residual"] = str(r.residual);
   attributes["relax:move"] = str(r.move);
   attributes["relax:energy_drift"] = str(r.energy_drift);
+  attributes["relax:gutters_lowered"] = std::to_string(r.gutters_lowered);
+  attributes["relax:least_gutter"] = str(r.least_gutter);
   attributes["relax:min_scale"] = str(r.min_scale);
   attributes["relax:max_scale"] = str(r.max_scale);
   lm::exr::write_exr(a.output, lm::relax::warp_image(r), attributes);
