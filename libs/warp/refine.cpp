@@ -225,7 +225,7 @@ RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, cons
     departs.resize(m.n_edges());
     bends.resize(m.n_faces());
     tbb::parallel_for(std::size_t(0), m.n_edges(), [&](std::size_t e) {
-      if (length[e] < options.min_edge_texels) {
+      if (length[e] < (split[e] ? options.min_forced_edge_texels : options.min_edge_texels)) {
         split[e] = 0;
         return;
       }

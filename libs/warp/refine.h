@@ -19,6 +19,8 @@ namespace lm::warp {
 
 /// Default of RefineOptions::min_edge_texels.
 inline constexpr double kMinEdgeTexels = 1.0;
+/// Default of RefineOptions::min_forced_edge_texels.
+inline constexpr double kMinForcedEdgeTexels = 0.125;
 
 struct RefineOptions {
   double tolerance = 0.5;  ///< texels (Chebyshev) the linear image may depart from the warp
@@ -27,6 +29,12 @@ struct RefineOptions {
   /// bilinear warp bends it by a small part of a texel already. This is what
   /// bounds the refinement (about 8 triangles per texel at most).
   double min_edge_texels = kMinEdgeTexels;
+  /// The edges of the `forced` triangles (ones the layout check found turned
+  /// over or overlapping) are split down to this length, texels (old
+  /// layout): few triangles fail, and a failing one split where the warp is
+  /// strongly non-affine follows it, where damping would give up the warp
+  /// around it (docs/remap.md).
+  double min_forced_edge_texels = kMinForcedEdgeTexels;
   int max_rounds = 16;     ///< rounds of edge splits; each halves the edges it splits
   /// Triangle budget: splits stop (longest edges first) before the mesh
   /// passes this many triangles.

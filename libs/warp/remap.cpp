@@ -87,7 +87,7 @@ Mending mending(const check::CheckReport& r, const std::vector<MatrixX2d>& old, 
     const MatrixX2d& uv = old[i];
     return options.refine && splits_within_budget(std::size_t(F.rows()), budget[i]) > 0 &&
            longest_edge_texels(warp, uv.row(F(t.triangle, 0)).transpose(), uv.row(F(t.triangle, 1)).transpose(),
-                               uv.row(F(t.triangle, 2)).transpose()) >= kMinEdgeTexels;
+                               uv.row(F(t.triangle, 2)).transpose()) >= options.min_forced_edge_texels;
   };
   auto mend = [&](const check::TriangleRef& t) {
     if (splittable(t)) {
@@ -138,6 +138,7 @@ int refine_in_place(scene::Mesh& mesh, const WarpGrid& warp, const RemapOptions&
   refine_options.tolerance = options.tolerance;
   refine_options.max_rounds = options.max_refine_rounds;
   refine_options.max_triangles = budget;
+  refine_options.min_forced_edge_texels = options.min_forced_edge_texels;
   RefineResult refined = refine_for_warp(mesh, warp, refine_options, forced);
   if (refined.splits > 0) mesh = std::move(refined.mesh);
   return refined.rounds;

@@ -2,8 +2,9 @@
 // §3 "New UVs"): every vertex's TEXCOORD_1 goes through the warp once (a
 // shared vertex maps once, so charts stay connected), TEXCOORD_0, normals and
 // positions untouched. Where the warp bends the triangles, the mesh is
-// refined first (refine.h), down to a texel; where the check then still fails
-// and splitting cannot help (charts closer than the padding, sub-texel
+// refined first (refine.h), down to a texel, and triangles the check finds
+// turned over or overlapping down to an eighth; where it then still fails
+// and splitting cannot help (charts closer than the padding, smaller
 // triangles turned over), the warp is damped there (damping.h); with
 // refinement off, damping is all there is. The result is always validated
 // (check/layout_check.h): a layout that fails is an error naming the
@@ -15,6 +16,7 @@
 #include "check/layout_check.h"
 #include "scene/scene.h"
 #include "warp/damping.h"
+#include "warp/refine.h"
 #include "warp/warp_grid.h"
 
 namespace lm::warp {
@@ -24,6 +26,9 @@ struct RemapOptions {
   double tolerance = 0.5;    ///< texels the linear image of a triangle may depart from the warp
   int max_refine_rounds = 16;  ///< split rounds per refinement
   int max_rounds = 128;      ///< check-and-mend rounds (split or damp what the check names)
+  /// Triangles the check finds turned over or overlapping are split down
+  /// to edges of this many texels (old layout); smaller ones are damped.
+  double min_forced_edge_texels = kMinForcedEdgeTexels;
 };
 
 /// Refinement stops at this many triangles per texel a mesh's layout covers

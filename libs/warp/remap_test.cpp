@@ -132,7 +132,8 @@ TEST(RemapScene, CurvedWarpOverlapsUnrefinedAndValidatesRefined) {
 
 TEST(RemapScene, RefinementStaysWithinTheTriangleBudget) {
   // A full turn: the old criterion split down to slivers of a texel's
-  // fraction here; now no edge under a texel is split.
+  // fraction here; now no edge under a texel is split, and only failing
+  // triangles down to kMinForcedEdgeTexels.
   const scene::Scene in = twisted_chart_scene();
   const WarpGrid warp = testing::twist_warp(128, 2 * M_PI, 0.28);
   const RemapResult r = remap_scene(in, warp, {});
@@ -140,12 +141,33 @@ TEST(RemapScene, RefinementStaysWithinTheTriangleBudget) {
   const double texels = 0.6 * 0.6 * 128 * 128;
   EXPECT_LE(double(r.report.triangles_out), double(r.report.triangles_in) + kTrianglesPerTexel * texels);
   // The old layout of every output vertex, from its material UV (uv0_of is affine):
-  // halving an edge of at least a texel leaves every triangle a side of half a texel.
+  // halving an edge of at least a texel leaves every triangle a side of half
+  // a texel, except where a failing triangle was split further (down to
+  // edges of kMinForcedEdgeTexels, so sides of half that).
   const scene::Mesh& out = r.scene.meshes[0];
   auto old_uv = [&](int v) { return Eigen::Vector2d(2 * (out.UV0(v, 0) - 0.25), 1 - out.UV0(v, 1)); };
   for (Eigen::Index f = 0; f < out.F.rows(); ++f) {
-    EXPECT_GE(longest_edge_texels(warp, old_uv(out.F(f, 0)), old_uv(out.F(f, 1)), old_uv(out.F(f, 2))), 0.5 - 1e-9);
+    EXPECT_GE(longest_edge_texels(warp, old_uv(out.F(f, 0)), old_uv(out.F(f, 1)), old_uv(out.F(f, 2))),
+              0.5 * kMinForcedEdgeTexels - 1e-9);
   }
+}
+
+TEST(RemapScene, TurnedOverSubTexelTrianglesAreSplitRatherThanDamped) {
+  // The twist turns over triangles under a texel that refinement leaves
+  // (it splits no edge shorter than a texel). Split further, they follow
+  // the warp; with forced splits stopping at a texel too, the warp is
+  // damped around them instead.
+  const scene::Scene in = twisted_chart_scene();
+  const WarpGrid warp = testing::twist_warp(128, 2 * M_PI, 0.28);
+  RemapOptions at_a_texel;
+  at_a_texel.min_forced_edge_texels = kMinEdgeTexels;
+  const RemapResult damped = remap_scene(in, warp, at_a_texel);
+  const RemapResult split = remap_scene(in, warp, {});
+  ASSERT_TRUE(damped.report.validation.is_valid());
+  ASSERT_TRUE(split.report.validation.is_valid());
+  EXPECT_GT(damped.report.vertices_damped, 0u);
+  EXPECT_LT(split.report.vertices_damped, damped.report.vertices_damped / 2);
+  EXPECT_GT(split.report.min_damping, damped.report.min_damping);
 }
 
 TEST(RemapScene, SliverPastItsTriangleBudgetIsDampedAndValidates) {

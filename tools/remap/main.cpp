@@ -52,7 +52,7 @@ void run_remap(Args& a) {
     lm::cli::warn("warp damped at " + std::to_string(result.report.vertices_damped) +
                   " vertices to keep the layout valid" +
                   (a.no_refine ? " (run without --no-refine to follow it instead)"
-                               : " (charts closer than the padding, or triangles under a texel that would turn over)"));
+                               : " (charts closer than the padding, or triangles under an eighth of a texel that would turn over)"));
   }
   lm::scene::write_scene(a.output, result.scene);
   if (!a.report.empty()) {
