@@ -1,0 +1,62 @@
+#!/usr/bin/env python3
+"""relax's run time against the texel count, one process per gradient.
+
+    scaling.py BUILD_DIR GRADIENT.exr... [--repetitions N]
+
+Runs `bench_relax`'s BM_RelaxGradient on each gradient in a process of its
+own, as the pipeline runs `relax` (in one process the small sizes reuse the
+pages the runs before them faulted in, docs/benchmarks.md "Session 7"),
+alternating the gradients over the repetitions, and prints a Markdown table
+of the median wall and CPU times with each one's ratio to the smallest
+gradient's, and the ratio of the largest to the second largest.
+"""
+import argparse
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+
+
+def run_once(bench, gradient):
+    out = subprocess.run([bench, gradient, "--benchmark_filter=BM_RelaxGradient/", "--benchmark_format=json"],
+                         check=True, capture_output=True, text=True).stdout
+    (result,) = json.loads(out)["benchmarks"]
+    scale = {"ms": 1e-3, "s": 1.0, "us": 1e-6, "ns": 1e-9}[result["time_unit"]]
+    return result["real_time"] * scale, result["cpu_time"] * scale, result
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("build")
+    parser.add_argument("gradients", nargs="+")
+    parser.add_argument("--repetitions", type=int, default=3)
+    args = parser.parse_args()
+    bench = os.path.join(args.build, "bin", "bench_relax")
+    times = {g: [] for g in args.gradients}
+    last = {}
+    for _ in range(args.repetitions):
+        for g in args.gradients:
+            wall, cpu, result = run_once(bench, g)
+            times[g].append((wall, cpu))
+            last[g] = result
+    rows = []
+    for g in args.gradients:
+        wall = statistics.median(t[0] for t in times[g])
+        cpu = statistics.median(t[1] for t in times[g])
+        size = re.search(r"/(\d+x\d+)(/|$)", last[g]["name"]).group(1)
+        rows.append((g, size, wall, cpu, int(last[g]["steps"])))
+    base = rows[0]
+    print("| gradient | size | wall s | CPU s | wall / first | steps |")
+    print("|---|---|---|---|---|---|")
+    for g, size, wall, cpu, steps in rows:
+        print(f"| {g} | {size} | {wall:.3f} | {cpu:.3f} | {wall / base[2]:.1f}× | {steps} |")
+    if len(rows) >= 2:
+        print(f"\nlargest / second largest: {rows[-1][2] / rows[-2][2]:.1f}× wall, "
+              f"{rows[-1][3] / rows[-2][3]:.1f}× CPU ({args.repetitions} repetitions, medians; "
+              f"load {' '.join(f'{x:.2f}' for x in os.getloadavg())} at the end)")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
