@@ -8,7 +8,7 @@ own, as the pipeline runs `relax` (in one process the small sizes reuse the
 pages the runs before them faulted in, docs/benchmarks.md "Session 7"),
 alternating the gradients over the repetitions, and prints a Markdown table
 of the median wall and CPU times with each one's ratio to the smallest
-gradient's, and the ratio of the largest to the second largest.
+gradient's, and the ratios of the largest to every other.
 """
 import argparse
 import json
@@ -52,11 +52,10 @@ def main():
     print("|---|---|---|---|---|---|")
     for g, size, wall, cpu, steps in rows:
         print(f"| {g} | {size} | {wall:.3f} | {cpu:.3f} | {wall / base[2]:.1f}× | {steps} |")
-    if len(rows) >= 2:
-        print(f"\nlargest / second largest: {rows[-1][2] / rows[-2][2]:.1f}× wall, "
-              f"{rows[-1][3] / rows[-2][3]:.1f}× CPU ({args.repetitions} repetitions, medians; "
-              f"load {' '.join(f'{x:.2f}' for x in os.getloadavg())} at the end)")
-
+    largest = rows[-1]
+    for g, size, wall, cpu, _ in rows[:-1]:
+        print(f"\n{largest[1]} / {size}: {largest[2] / wall:.1f}× wall, {largest[3] / cpu:.1f}× CPU", end="")
+    print(f"\n({args.repetitions} repetitions, medians; load {' '.join(f'{x:.2f}' for x in os.getloadavg())} at the end)")
 
 if __name__ == "__main__":
     sys.exit(main())
