@@ -6,6 +6,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include "core/error.h"
+#include "core/float_store.h"
 #include "relax/relax.h"
 
 namespace lm::relax {
@@ -21,8 +22,8 @@ std::string at(int i, int j) { return "(" + std::to_string(i) + ", " + std::to_s
 void validate(const RelaxResult& r, Boundary boundary, const std::string& path) {
   const int W = r.width, H = r.height;
   auto n = [&](int i, int j) { return std::size_t(j) * std::size_t(W + 1) + std::size_t(i); };
-  auto fu = [&](int i, int j) { return double(float(r.u[n(i, j)])); };
-  auto fv = [&](int i, int j) { return double(float(r.v[n(i, j)])); };
+  auto fu = [&](int i, int j) { return stored_as_float(r.u[n(i, j)]); };
+  auto fv = [&](int i, int j) { return stored_as_float(r.v[n(i, j)]); };
   auto fail = [&](const std::string& what) { throw Error(path, "relaxed warp fails validation: " + what); };
   for (int j = 0; j <= H; ++j)
     for (int i = 0; i <= W; ++i) {

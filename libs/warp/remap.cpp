@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/error.h"
+#include "core/float_store.h"
 #include "warp/refine.h"
 
 namespace lm::warp {
@@ -233,11 +234,13 @@ RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const 
 }
 
 Eigen::Vector2d remapped_uv(const WarpGrid& warp, const Eigen::Vector2d& uv) {
+  // A coordinate the warp leaves in place is rounded too: a vertex that
+  // refinement made (an edge's midpoint) is no float, and where the warp is
+  // damped to the identity it was validated as it was and written rounded
+  // (slivers there turned over in the file: small_occluders' third pass at
+  // 1024², session 8).
   const Eigen::Vector2d w = warp.map(uv);
-  // Per coordinate and through scalars: Eigen's cast<float>().cast<double>()
-  // compiled to no rounding at all here.
-  auto stored = [](double warped, double old) { return warped == old ? old : double(float(warped)); };
-  return {stored(w.x(), uv.x()), stored(w.y(), uv.y())};
+  return {stored_as_float(w.x()), stored_as_float(w.y())};
 }
 
 RemapResult remap_scene(const scene::Scene& scene, const WarpGrid& warp, const RemapOptions& options) {

@@ -68,7 +68,8 @@ struct RemapResult {
 /// Where remap sends old lightmap UV `uv`: warp.map(uv) rounded to float32,
 /// as a glTF file stores it, so that what remap validates is what it writes
 /// (two charts 1.999 texels apart in double were 1.998998 apart in the
-/// file). A coordinate the warp leaves in place stays bit for bit.
+/// file). A float coordinate the warp leaves in place stays bit for bit; one
+/// that is no float (a vertex refinement made) is rounded as well.
 Eigen::Vector2d remapped_uv(const WarpGrid& warp, const Eigen::Vector2d& uv);
 
 /// What remap_scene does before its verdict: refines (when asked), maps,

@@ -1,5 +1,6 @@
 #include "warp/remap.h"
 
+#include <cmath>
 #include <cstring>
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 namespace lm::warp {
 namespace {
 
+using testing::as_stored;
 using testing::grid_mesh;
 using testing::scene_of;
 
@@ -33,7 +35,7 @@ scene::Scene two_mesh_scene() {
 }
 
 TEST(RemapScene, IdentityWarpChangesNothing) {
-  const scene::Scene in = two_mesh_scene();
+  const scene::Scene in = as_stored(two_mesh_scene());
   for (bool refine : {true, false}) {
     RemapOptions options;
     options.refine = refine;
@@ -125,7 +127,7 @@ TEST(RemapScene, CurvedWarpOverlapsUnrefinedAndValidatesRefined) {
     const Eigen::Vector2d a = out.UV1.row(out.F(f, 0)), b = out.UV1.row(out.F(f, 1)), c = out.UV1.row(out.F(f, 2));
     total += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
   }
-  EXPECT_NEAR(total, 0.6 * 0.6, 1e-12);
+  EXPECT_NEAR(total, 0.6 * 0.6, 1e-6);  // the UVs rounded to float32
   EXPECT_LT(r.report.density.min, 1.0);
   EXPECT_GT(r.report.density.max, 1.0);
 }
@@ -251,7 +253,7 @@ TEST(RemapScene, CurvedWarpNearAGutterIsRefinedAndDampedOnlyAtTheGutter) {
 }
 
 TEST(RemapScene, NoRefineDampsTheWarpUntilTheLayoutValidates) {
-  const scene::Scene in = twisted_chart_scene();
+  const scene::Scene in = as_stored(twisted_chart_scene());
   RemapOptions options;
   options.refine = false;
   const RemapResult r = remap_scene(in, testing::twist_warp(128, 2 * M_PI, 0.28), options);
@@ -331,13 +333,20 @@ TEST(RemapScene, SameBytesAtOneAndTwoThreads) {
 }
 
 TEST(RemapScene, StoresTheUvsAFileHoldsSoItValidatesWhatItWrites) {
-  scene::Scene in = two_mesh_scene();
-  for (auto& mesh : in.meshes) mesh.UV1 = mesh.UV1.cast<float>().cast<double>();  // as read from a glTF file
+  const scene::Scene in = as_stored(two_mesh_scene());
   const RemapResult r = remap_scene(in, testing::twist_warp(64, 1.0, 0.3, {0.5, 0.5}), {});
   for (std::size_t i = 0; i < in.meshes.size(); ++i) {
     const auto& uv = r.scene.meshes[i].UV1;
     EXPECT_EQ(scene::MatrixX2d(uv.cast<float>().cast<double>()), uv) << "mesh " << i;
   }
+  // Where the warp leaves a point in place, a coordinate that is no float
+  // (refinement puts vertices between float ones) is rounded as well, and
+  // a float stays bit for bit.
+  const float a = 0.1f, b = std::nextafter(a, 1.0f);
+  const Eigen::Vector2d between(0.75 * double(a) + 0.25 * double(b), double(a));
+  const Eigen::Vector2d stored = remapped_uv(identity_warp(8, 8), between);
+  EXPECT_EQ(stored.x(), double(a));
+  EXPECT_EQ(stored.y(), double(a));
 }
 
 TEST(ReportJson, HoldsTheCountsAndTheValidation) {

@@ -11,6 +11,7 @@
 #include "check/layout_check.h"
 #include "scene/scene_io.h"
 #include "warp/remap.h"
+#include "warp/test_meshes.h"
 
 namespace lm::warp {
 namespace {
@@ -58,7 +59,7 @@ class SharedMesh : public ::testing::TestWithParam<std::string> {
     if (!std::filesystem::exists(std::filesystem::path(LM_SHARED_MESHES) / GetParam())) {
       GTEST_SKIP() << "shared mesh folder " << LM_SHARED_MESHES << " not found";
     }
-    scene_ = unwrapped(GetParam());
+    scene_ = lm::warp::testing::as_stored(unwrapped(GetParam()));
   }
   scene::Scene scene_;
 };

@@ -1,0 +1,16 @@
+// A double rounded to the float32 a file stores it as (glTF UVs, EXR
+// warps), for code that must check exactly what it writes.
+#pragma once
+
+namespace lm {
+
+/// `x` rounded to the nearest float. Through a volatile because GCC 12 at
+/// -O3 folds double(float(·)) away once it has vectorised two coordinates
+/// into one register (remap's UVs went to the file unrounded-then-rounded
+/// that way and failed validation when read back, session 8).
+inline double stored_as_float(double x) {
+  volatile float stored = float(x);
+  return stored;
+}
+
+}  // namespace lm
