@@ -75,7 +75,7 @@ struct RelaxResult {
   /// could not widen the cell that far (docs/relax.md §4); 0: none.
   std::vector<float> gutter_h, gutter_v;
   int gutters_lowered = 0;     ///< gutter extents kept below kMinGutterWidth
-  double least_gutter = kMinGutterWidth;  ///< the least of gutter_h, gutter_v where > 0, texels
+  double least_gutter = kMinGutterWidth;  ///< the least lowered one, texels; kMinGutterWidth if none was
   int steps = 0;             ///< steps done, all levels
   int solver_iterations = 0; ///< conjugate-gradient iterations of the spring solves (multires)
   double residual = 0.0;     ///< final largest neighbour density difference
@@ -103,7 +103,6 @@ RelaxResult relax(const Gradient& gradient, const RelaxOptions& options);
 /// gutter widths kept. Throws lm::Error("<path>: ...") naming the first
 /// violation.
 void validate(const RelaxResult& result, Boundary boundary, const std::string& path);
-
 
 /// The warp EXR image: (W+1)×(H+1) texels, channels u and v.
 Image warp_image(const RelaxResult& result);
