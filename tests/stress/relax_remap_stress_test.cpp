@@ -266,27 +266,31 @@ TEST(RealGradient, HardShadowsPipelineGradientRelaxesToAValidWarp) {
   relax_finding("relax-gutter-width-hard-shadow-256");
 }
 
-// A real gradient (soft_shadow's third pass at 256²) with two gutter cells
-// between charts that the gutter fit cannot widen: before they were pushed
-// apart (libs/relax/gutters.cpp) the placement held their nodes back and the
-// steps crept for 15 794 steps (132 s of CPU); now it settles at once.
-TEST(RealGradient, GutterCellsTheFitCannotWidenDoNotStallRelax) {
-  const fs::path warp = relax_finding("relax-narrow-gutter-soft-shadow-256");
-  if (::testing::Test::HasFailure()) return;
+// relax_finding, and that relax settled within a few steps (a finding on
+// which it once crept); the warp's header.
+lm::exr::Attributes settled_finding(const std::string& finding) {
+  const fs::path warp = relax_finding(finding);
+  if (::testing::Test::HasFailure()) return {};
   const lm::exr::Attributes header = lm::exr::read_exr(warp.string()).attributes;
   EXPECT_EQ(header.at("relax:converged"), "1");
   EXPECT_LE(std::stoi(header.at("relax:steps")), 20);
+  return header;
+}
+
+// A real gradient (soft_shadow's third pass at 256²) with two gutter cells
+// between charts that the gutter fit cannot widen: the placement held their
+// nodes back and the steps crept for 15 794 steps (132 s of CPU); now their
+// kept extent is what the springs reach and it settles at once.
+TEST(RealGradient, GutterCellsTheFitCannotWidenDoNotStallRelax) {
+  settled_finding("relax-narrow-gutter-soft-shadow-256");
 }
 
 // A real gradient (hard_shadow's third pass at 512²) whose narrow gutter
 // runs made the placement hold back nine nodes in ten and the steps creep
 // for 13 478 steps; now every extent the fit reaches is kept and it settles.
 TEST(RealGradient, NarrowGutterRunsDoNotCascadeThePlacement) {
-  const fs::path warp = relax_finding("relax-narrow-gutter-hard-shadow-512");
+  const lm::exr::Attributes header = settled_finding("relax-narrow-gutter-hard-shadow-512");
   if (::testing::Test::HasFailure()) return;
-  const lm::exr::Attributes header = lm::exr::read_exr(warp.string()).attributes;
-  EXPECT_EQ(header.at("relax:converged"), "1");
-  EXPECT_LE(std::stoi(header.at("relax:steps")), 20);
   EXPECT_GT(std::stoi(header.at("relax:gutters_lowered")), 0);
 }
 
