@@ -100,7 +100,6 @@ FittedEquilibrium fit_gutter_springs(std::vector<Lattice>& levels, double width)
   SpringSolver solver(levels);
   auto solve = [&](double reduction) {
     fit.iterations += solver.solve(kSolveIterations, reduction, dx, dy);
-    ++fit.rounds;
     for (std::size_t n = 0; n < L.nodes(); ++n) L.x[n] += dx[n], L.y[n] += dy[n];
   };
   // Each round solves from the last round's equilibrium (the springs

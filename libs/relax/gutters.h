@@ -15,7 +15,6 @@ namespace lm::relax::detail {
 /// nodes from where they are.
 struct FittedEquilibrium {
   std::vector<double> dx, dy;
-  int rounds = 0;      ///< solves done (the fit's rounds and the last, finer one)
   int iterations = 0;  ///< their conjugate-gradient iterations
   int lowered = 0;     ///< kept gutter extents lowered to what the springs reach
   double least_kept = kKeptGutterWidth;  ///< the least kept extent, rest cell sides

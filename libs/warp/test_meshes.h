@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "check/grid_layout.h"
+#include "core/float_store.h"
 #include "scene/scene.h"
 #include "warp/warp_grid.h"
 
@@ -53,15 +54,15 @@ inline scene::Scene scene_of(std::vector<scene::Mesh> meshes, int resolution, in
   return s;
 }
 
-/// Rotation of `p` about `c` by an angle θ0·(1 − r/R)² that falls to 0 at
-/// radius R: a bijection that bends straight lines into spirals.
 /// `s` as a glTF file holds it: lightmap UVs in float32 (remap rounds what
 /// it writes, so only float UVs can come out bit for bit).
 inline scene::Scene as_stored(scene::Scene s) {
-  for (scene::Mesh& m : s.meshes) m.UV1 = m.UV1.cast<float>().cast<double>();
+  for (scene::Mesh& m : s.meshes) m.UV1 = m.UV1.unaryExpr([](double x) { return stored_as_float(x); });
   return s;
 }
 
+/// Rotation of `p` about `c` by an angle θ0·(1 − r/R)² that falls to 0 at
+/// radius R: a bijection that bends straight lines into spirals.
 inline Eigen::Vector2d twist(const Eigen::Vector2d& p, double theta0, double radius, const Eigen::Vector2d& c) {
   const Eigen::Vector2d d = p - c;
   const double r = d.norm();
