@@ -7,6 +7,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "check/uv_predicates.h"
+#include "core/float_store.h"
 #include "scene/openmesh_mesh.h"
 
 namespace lm::warp {
@@ -54,7 +56,34 @@ Vec2 texcoord(const scene::TriMesh& m, OpenMesh::VertexHandle v) {
   return {t[0], t[1]};
 }
 
-// The mesh made of the TriMesh's vertices (each a blend of `source`'s) and faces.
+// The midpoint of an edge's UVs as the file will store it (float32), so that
+// what refinement checks is what remap maps and writes.
+Vec2 stored_midpoint(const Vec2& a, const Vec2& b) {
+  const Vec2 mid = 0.5 * (a + b);
+  return {stored_as_float(mid.x()), stored_as_float(mid.y())};
+}
+
+// True when splitting edge `e` at `mid` leaves every child turning the way its
+// parent triangle does. A sliver thinner than a float ulp fails it: the
+// rounding of its new vertex would turn a child over at every warp, the
+// identity included, where no damping can mend it (small_occluders at 1024²,
+// session 8). Inside a chart the four children then tile the two parents.
+bool children_keep_orientation(const scene::TriMesh& m, OpenMesh::EdgeHandle e, const Vec2& mid) {
+  for (int side = 0; side < 2; ++side) {
+    const auto h = m.halfedge_handle(e, side);
+    if (m.is_boundary(h)) continue;
+    const Vec2 p = texcoord(m, m.from_vertex_handle(h)), q = texcoord(m, m.to_vertex_handle(h));
+    const Vec2 r = texcoord(m, m.to_vertex_handle(m.next_halfedge_handle(h)));
+    const int parent = check::orientation({p, q, r});
+    if (parent == 0 || check::orientation({p, mid, r}) != parent || check::orientation({mid, q, r}) != parent) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The mesh made of the TriMesh's vertices (each a blend of `source`'s, its
+// lightmap UV the one refinement checked) and faces.
 scene::Mesh rebuilt(const scene::Mesh& source, const scene::TriMesh& m,
                     const OpenMesh::VPropHandleT<scene::VertexBlend>& blend) {
   std::vector<scene::VertexBlend> blends(m.n_vertices());
@@ -65,6 +94,7 @@ scene::Mesh rebuilt(const scene::Mesh& source, const scene::TriMesh& m,
     for (const auto v : m.fv_range(f)) F(f.idx(), k++) = v.idx();
   }
   scene::Mesh out = scene::with_blended_vertices(source, blends, F);
+  for (const auto v : m.vertices()) out.UV1.row(v.idx()) = texcoord(m, v).transpose();
   // Renormalising a copied normal may move its last bit: copies stay exact.
   for (std::size_t i = 0; i < blends.size(); ++i) {
     if (blends[i].weight[0] != 1.0) continue;
@@ -276,8 +306,10 @@ RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, cons
       const auto eh = m.edge_handle(e);
       const auto h = m.halfedge_handle(eh, 0);
       const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+      const Vec2 uv = stored_midpoint(texcoord(m, a), texcoord(m, b));
+      if (!children_keep_orientation(m, eh, uv)) continue;
       const auto v = m.new_vertex((m.point(a) + m.point(b)) * 0.5);
-      m.set_texcoord2D(v, (m.texcoord2D(a) + m.texcoord2D(b)) * 0.5);
+      m.set_texcoord2D(v, {uv.x(), uv.y()});
       m.property(blend, v) = mix(m.property(blend, a), m.property(blend, b), 0.5);
       m.split(eh, v);
       ++splits;

@@ -83,7 +83,9 @@ double longest_edge_texels(const WarpGrid& warp, const Eigen::Vector2d& a, const
 /// a validation named); never an edge shorter than `options.min_edge_texels`,
 /// never past `options.max_triangles`. Vertices that were there keep every
 /// attribute bit for bit, and triangle f of the input stays row f (what is
-/// left of it); UV1 of new vertices is the old layout's, ready to be mapped.
+/// left of it); UV1 of new vertices is the old layout's midpoint rounded to
+/// float32 as a file stores it, ready to be mapped. An edge whose rounded
+/// midpoint would turn a child over (a sliver thinner than an ulp) stays whole.
 RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, const RefineOptions& options,
                              const std::vector<int>& forced = {});
 

@@ -1,9 +1,12 @@
 #include "warp/refine.h"
 
 #include <cstring>
+#include <random>
 
 #include <gtest/gtest.h>
 
+#include "check/uv_predicates.h"
+#include "warp/remap.h"
 #include "warp/test_meshes.h"
 
 namespace lm::warp {
@@ -12,6 +15,18 @@ namespace {
 using testing::grid_mesh;
 
 Eigen::Vector2d uv_of(const scene::Mesh& m, int v) { return m.UV1.row(v).transpose(); }
+
+// The grid mesh over [lo, hi]² with float32 UVs, as a file holds them (the
+// UVs refinement adds are float32 too).
+scene::Mesh stored_grid_mesh(int n, double lo, double hi) {
+  check::GridLayout g = check::grid_layout(n, n, lo, lo, hi, hi);
+  g.UV = g.UV.unaryExpr([](double x) { return stored_as_float(x); });
+  return grid_mesh(g);
+}
+
+// A new vertex's attributes blend those of the edge's ends exactly; its UV is
+// the blend rounded to float32, half an ulp (< 6e-8) from it.
+constexpr double kStoredUvSlack = 1e-6;
 
 TEST(EdgeDeparture, AffineWarpDepartsNowhere) {
   const WarpGrid g = warp_from_function(32, 32, [](const Eigen::Vector2d& p) {
@@ -43,7 +58,7 @@ TEST(RefineForWarp, IdentityWarpLeavesTheMeshAlone) {
 }
 
 TEST(RefineForWarp, RefinedTrianglesFollowTheWarpAndCarryEveryAttribute) {
-  const scene::Mesh m = grid_mesh(check::grid_layout(4, 4, 0.2, 0.2, 0.8, 0.8));
+  const scene::Mesh m = stored_grid_mesh(4, 0.2, 0.8);
   const WarpGrid warp = testing::twist_warp(64, 2.0, 0.3);
   RefineOptions options;
   options.tolerance = 0.5;
@@ -70,10 +85,12 @@ TEST(RefineForWarp, RefinedTrianglesFollowTheWarpAndCarryEveryAttribute) {
   const auto& color = out.other_attributes.at("COLOR_0");
   for (Eigen::Index v = n; v < out.V.rows(); ++v) {
     const Eigen::Vector2d uv = uv_of(out, int(v));
-    EXPECT_LT((out.V.row(v).transpose() - testing::position_of(uv)).norm(), 1e-12);
-    EXPECT_LT((out.UV0.row(v).transpose() - testing::uv0_of(uv)).norm(), 1e-12);
+    EXPECT_EQ(uv.x(), stored_as_float(uv.x()));
+    EXPECT_EQ(uv.y(), stored_as_float(uv.y()));
+    EXPECT_LT((out.V.row(v).transpose() - testing::position_of(uv)).norm(), kStoredUvSlack);
+    EXPECT_LT((out.UV0.row(v).transpose() - testing::uv0_of(uv)).norm(), kStoredUvSlack);
     EXPECT_LT((out.N.row(v) - m.N.row(0)).norm(), 1e-12);
-    EXPECT_NEAR(color(v, 2), 1 - uv.x(), 1e-12);
+    EXPECT_NEAR(color(v, 2), 1 - uv.x(), kStoredUvSlack);
   }
 }
 
@@ -81,7 +98,7 @@ TEST(RefineForWarp, SplitsSharedEdgesOnceSoNoCracksOpen) {
   // Every edge is shared by at most two triangles and every vertex is used:
   // the refined mesh is conforming (a hanging vertex would leave an edge with
   // one triangle inside the chart).
-  const scene::Mesh m = grid_mesh(check::grid_layout(4, 4, 0.2, 0.2, 0.8, 0.8));
+  const scene::Mesh m = stored_grid_mesh(4, 0.2, 0.8);
   const RefineResult r = refine_for_warp(m, testing::twist_warp(64, 2.0, 0.3), {});
   const std::vector<char> boundary =
       check::chart_boundary_triangles(r.mesh.F, check::connected_charts(r.mesh.F, r.mesh.V.rows()));
@@ -92,7 +109,7 @@ TEST(RefineForWarp, SplitsSharedEdgesOnceSoNoCracksOpen) {
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector2d a = uv_of(r.mesh, r.mesh.F(f, k)), b = uv_of(r.mesh, r.mesh.F(f, (k + 1) % 3));
       for (int d = 0; d < 2; ++d) {
-        for (double side : {0.2, 0.8}) on_square |= std::abs(a[d] - side) < 1e-12 && std::abs(b[d] - side) < 1e-12;
+        for (double side : {stored_as_float(0.2), stored_as_float(0.8)}) on_square |= a[d] == side && b[d] == side;
       }
     }
     EXPECT_TRUE(on_square) << "triangle " << f;
@@ -117,6 +134,55 @@ TEST(RefineForWarp, StopsAtTheTriangleBudgetAndSplitsNoShortEdge) {
                                   uv_of(r.mesh, r.mesh.F(f, 2))),
               2.0 - 1e-12);
   }
+}
+
+// Separate counter-clockwise slivers, float32 UVs as a file holds them, a few
+// texels long and thinner than a float ulp (6e-8 near 0.5, 6e-5 texel at
+// 1024²): what a strongly anisotropic pass leaves for the next one.
+scene::Mesh sub_ulp_slivers(int count, int resolution) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto stored = [](const Eigen::Vector2d& p) { return Eigen::Vector2d(stored_as_float(p.x()), stored_as_float(p.y())); };
+  scene::Mesh m;
+  m.UV1.resize(3 * count, 2);
+  m.F.resize(count, 3);
+  for (int t = 0; t < count;) {
+    const double angle = 2 * M_PI * unit(random);
+    const Eigen::Vector2d along(std::cos(angle), std::sin(angle)), across(-along.y(), along.x());
+    const Eigen::Vector2d a = stored({0.1 + 0.8 * unit(random), 0.1 + 0.8 * unit(random)});
+    const Eigen::Vector2d b = stored(a + 3.0 / resolution * along);
+    const Eigen::Vector2d c = stored(0.5 * (a + b) + (0.05 + unit(random)) * 6e-8 * across);
+    if (check::orientation({a, b, c}) != 1) continue;
+    for (int k = 0; k < 3; ++k) m.F(t, k) = 3 * t + k;
+    m.UV1.row(3 * t) = a.transpose();
+    m.UV1.row(3 * t + 1) = b.transpose();
+    m.UV1.row(3 * t + 2) = c.transpose();
+    ++t;
+  }
+  m.V.resize(m.UV1.rows(), 3);
+  for (Eigen::Index v = 0; v < m.UV1.rows(); ++v) m.V.row(v) = testing::position_of(m.UV1.row(v).transpose()).transpose();
+  return m;
+}
+
+TEST(RefineForWarp, SplitsNoSliverWhoseStoredChildrenWouldTurnOver) {
+  // A new vertex is stored as float32 like every UV: splitting a sliver
+  // thinner than an ulp at its edge's midpoint would let that rounding turn a
+  // child over at every warp, the identity included, where no damping of the
+  // warp can mend it (small_occluders at 1024², session 8).
+  const int resolution = 1024;
+  const scene::Mesh m = sub_ulp_slivers(200, resolution);
+  std::vector<int> every(std::size_t(m.F.rows()));
+  for (std::size_t f = 0; f < every.size(); ++f) every[f] = int(f);
+  const WarpGrid identity = identity_warp(resolution, resolution);
+  const RefineResult r = refine_for_warp(m, identity, {}, every);
+  ASSERT_GT(r.splits, 0u);
+  int turned_over = 0;
+  for (Eigen::Index f = 0; f < r.mesh.F.rows(); ++f) {
+    check::UvTriangle stored;
+    for (int k = 0; k < 3; ++k) stored[std::size_t(k)] = remapped_uv(identity, uv_of(r.mesh, r.mesh.F(f, k)));
+    turned_over += check::orientation(stored) != 1;
+  }
+  EXPECT_EQ(turned_over, 0) << "of " << r.mesh.F.rows() << " triangles";
 }
 
 }  // namespace
