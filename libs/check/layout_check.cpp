@@ -35,6 +35,8 @@ struct Box {
 struct Flat {
   std::vector<int> mesh_of_first;       // mesh index per used mesh
   std::vector<std::size_t> first;       // first global triangle of each used mesh, + total
+  std::vector<std::uint32_t> first_vertex;  // first global vertex of each used mesh
+  std::vector<int> first_chart;         // first global chart of each used mesh
   std::vector<int> chart;               // global chart per triangle
   std::vector<UvTriangle> uv;           // per triangle
   std::vector<std::array<std::uint32_t, 3>> vertex;  // per triangle: vertices, numbered across meshes
@@ -42,10 +44,13 @@ struct Flat {
   std::size_t chart_count = 0;
 
   std::size_t size() const { return uv.size(); }
+  // The used mesh holding global triangle g.
+  std::size_t slot(std::size_t g) const {
+    return std::size_t(std::upper_bound(first.begin(), first.end(), g) - 1 - first.begin());
+  }
   TriangleRef ref(std::size_t g) const {
-    const auto it = std::upper_bound(first.begin(), first.end(), g) - 1;
-    const auto m = std::size_t(it - first.begin());
-    return TriangleRef{mesh_of_first[m], int(g - *it)};
+    const std::size_t u = slot(g);
+    return TriangleRef{mesh_of_first[u], int(g - first[u])};
   }
 };
 
@@ -88,6 +93,8 @@ Flat flatten(const std::vector<UvMesh>& meshes) {
     const std::size_t base = flat.first[u];
     const std::size_t chart_base = flat.chart_count;
     const auto vertex_base = std::uint32_t(vertex_count);
+    flat.first_vertex.push_back(vertex_base);
+    flat.first_chart.push_back(int(chart_base));
     vertex_count += std::size_t(mesh.UV->rows());
     tbb::parallel_for(std::size_t(0), std::size_t(mesh.F->rows()), [&](std::size_t f) {
       for (int k = 0; k < 3; ++k) {
@@ -131,6 +138,65 @@ Box box_of(const UvTriangle& t, std::size_t g, double grow_u, double grow_v) {
   b.hi[1] = std::max({t[0].y(), t[1].y(), t[2].y()}) + grow_v;
   b.index = std::uint32_t(g);
   return b;
+}
+
+// Whether global triangle g of `now` and h of `before` (same mesh and row)
+// are the same to every pair test.
+bool same_triangle(const Flat& now, std::size_t g, const Flat& before, std::size_t h, std::size_t u) {
+  if (now.uv[g] != before.uv[h] || now.boundary[g] != before.boundary[h]) return false;
+  if (now.chart[g] - now.first_chart[u] != before.chart[h] - before.first_chart[u]) return false;
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (now.vertex[g][k] - now.first_vertex[u] != before.vertex[h][k] - before.first_vertex[u]) return false;
+  }
+  return true;
+}
+
+// Per triangle of `now`: 1 unless `before` held the same triangle (mesh and
+// row) unchanged. Every triangle is changed when `before` laid out other
+// meshes (or none: the first check).
+std::vector<char> changed_triangles(const Flat& now, const Flat& before) {
+  std::vector<char> changed(now.size(), 1);
+  if (before.mesh_of_first != now.mesh_of_first) return changed;
+  for (std::size_t u = 0; u < now.mesh_of_first.size(); ++u) {
+    const std::size_t rows = std::min(now.first[u + 1] - now.first[u], before.first[u + 1] - before.first[u]);
+    tbb::parallel_for(std::size_t(0), rows, [&](std::size_t t) {
+      changed[now.first[u] + t] = !same_triangle(now, now.first[u] + t, before, before.first[u] + t, u);
+    });
+  }
+  return changed;
+}
+
+// Cells per side of the coarse grid that finds the boxes near changed ones.
+constexpr int kNearCells = 512;
+
+// The boxes that may meet a changed triangle's box: the changed ones and
+// every other box on a cell of a coarse grid over [0, 1]² that a changed box
+// covers (cells clamped to the grid, so boxes outside the square count too).
+std::vector<Box> near_changed(std::vector<Box> boxes, const std::vector<char>& changed) {
+  if (std::all_of(boxes.begin(), boxes.end(), [&](const Box& b) { return changed[b.index] != 0; })) return boxes;
+  auto cell = [](double x) { return std::clamp(int(std::floor(x * kNearCells)), 0, kNearCells - 1); };
+  // Marks of the changed boxes' cells, then their prefix sums (a summed-area
+  // table), so that any box asks in four reads whether it covers a mark.
+  const int n = kNearCells + 1;
+  std::vector<std::uint32_t> sum(std::size_t(n) * std::size_t(n), 0);
+  auto at = [&](int i, int j) -> std::uint32_t& { return sum[std::size_t(j) * std::size_t(n) + std::size_t(i)]; };
+  for (const Box& b : boxes) {
+    if (!changed[b.index]) continue;
+    for (int j = cell(b.lo[1]); j <= cell(b.hi[1]); ++j) {
+      for (int i = cell(b.lo[0]); i <= cell(b.hi[0]); ++i) at(i + 1, j + 1) = 1;
+    }
+  }
+  for (int j = 1; j < n; ++j) {
+    for (int i = 1; i < n; ++i) at(i, j) += at(i - 1, j) + at(i, j - 1) - at(i - 1, j - 1);
+  }
+  auto covers_mark = [&](const Box& b) {
+    const int i0 = cell(b.lo[0]), i1 = cell(b.hi[0]) + 1, j0 = cell(b.lo[1]), j1 = cell(b.hi[1]) + 1;
+    return at(i1, j1) + at(i0, j0) != at(i0, j1) + at(i1, j0);
+  };
+  boxes.erase(std::remove_if(boxes.begin(), boxes.end(),
+                             [&](const Box& b) { return !changed[b.index] && !covers_mark(b); }),
+              boxes.end());
+  return boxes;
 }
 
 // All intersecting pairs of `boxes`, each handed once to `report(a, b)`
@@ -192,30 +258,40 @@ bool interiors_overlap(const Flat& flat, std::uint32_t a, std::uint32_t b) {
   return check::interiors_overlap(flat.uv[a], flat.uv[b]);
 }
 
-std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_pairs(const Flat& flat,
-                                                                       const std::vector<signed char>& orient) {
+// A pair of global triangles a < b that a pair test found, with their
+// distance in texels (padding test only).
+struct FoundPair {
+  std::uint32_t a, b;
+  double distance = 0.0;
+  bool operator<(const FoundPair& o) const { return a != o.a ? a < o.a : b < o.b; }
+  bool operator==(const FoundPair& o) const { return a == o.a && b == o.b; }
+};
+
+FoundPair found_pair(std::uint32_t x, std::uint32_t y, double distance = 0.0) {
+  return FoundPair{std::min(x, y), std::max(x, y), distance};
+}
+
+// Overlapping pairs with at least one changed triangle.
+std::vector<FoundPair> overlapping_pairs(const Flat& flat, const std::vector<signed char>& orient,
+                                         const std::vector<char>& changed) {
   std::vector<Box> boxes;
   boxes.reserve(flat.size());
   for (std::size_t g = 0; g < flat.size(); ++g) {
     if (orient[g] != 0 && is_finite(flat.uv[g])) boxes.push_back(box_of(flat.uv[g], g, 0.0, 0.0));
   }
-  tbb::enumerable_thread_specific<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found;
-  intersecting_box_pairs(boxes, [&](const Box& a, const Box& b) {
-    if (interiors_overlap(flat, a.index, b.index)) {
-      found.local().emplace_back(std::min(a.index, b.index), std::max(a.index, b.index));
+  tbb::enumerable_thread_specific<std::vector<FoundPair>> found;
+  intersecting_box_pairs(near_changed(std::move(boxes), changed), [&](const Box& a, const Box& b) {
+    if ((changed[a.index] || changed[b.index]) && interiors_overlap(flat, a.index, b.index)) {
+      found.local().push_back(found_pair(a.index, b.index));
     }
   });
   return gather(found);
 }
 
-struct CloseChart {
-  std::uint32_t a, b;
-  double distance;
-  bool operator<(const CloseChart& o) const { return a != o.a ? a < o.a : b < o.b; }
-  bool operator==(const CloseChart& o) const { return a == o.a && b == o.b; }
-};
-
-std::vector<CloseChart> close_chart_pairs(const Flat& flat, const CheckOptions& options) {
+// Pairs of different charts nearer than the padding, with at least one
+// changed triangle.
+std::vector<FoundPair> close_chart_pairs(const Flat& flat, const CheckOptions& options,
+                                         const std::vector<char>& changed) {
   const double sx = options.width, sy = options.height;
   // Boxes grown by half the padding each meet exactly when their gap is below it.
   const double grow_u = 0.5 * options.padding / sx, grow_v = 0.5 * options.padding / sy;
@@ -226,26 +302,45 @@ std::vector<CloseChart> close_chart_pairs(const Flat& flat, const CheckOptions& 
   // Warp nodes are float32: a gutter kept at the padding may come out a few
   // 1e-7 texels short, so distances within kPaddingSlack count as the padding.
   const double limit = options.padding - kPaddingSlack;
-  tbb::enumerable_thread_specific<std::vector<CloseChart>> found;
-  intersecting_box_pairs(boxes, [&](const Box& a, const Box& b) {
-    if (flat.chart[a.index] == flat.chart[b.index]) return;
+  tbb::enumerable_thread_specific<std::vector<FoundPair>> found;
+  intersecting_box_pairs(near_changed(std::move(boxes), changed), [&](const Box& a, const Box& b) {
+    if (!(changed[a.index] || changed[b.index]) || flat.chart[a.index] == flat.chart[b.index]) return;
     const double d = linf_distance(flat.uv[a.index], flat.uv[b.index], sx, sy);
-    if (d < limit) found.local().push_back(CloseChart{std::min(a.index, b.index), std::max(a.index, b.index), d});
+    if (d < limit) found.local().push_back(found_pair(a.index, b.index, d));
   });
   return gather(found);
 }
 
-}  // namespace
-
-CheckReport check_layout(const std::vector<UvMesh>& meshes, const CheckOptions& options) {
-  if (options.padding > 0.0 && (options.width <= 0 || options.height <= 0)) {
-    throw Error("check_layout", "a padding needs the atlas width and height in texels");
+// The pairs of `before` whose triangles are both still there and unchanged,
+// numbered as in `now`.
+std::vector<FoundPair> kept_pairs(const std::vector<FoundPair>& pairs, const Flat& before, const Flat& now,
+                                  const std::vector<char>& changed) {
+  if (before.mesh_of_first != now.mesh_of_first) return {};
+  auto carried = [&](std::uint32_t h) -> std::int64_t {
+    const std::size_t u = before.slot(h);
+    const std::size_t g = now.first[u] + (h - before.first[u]);
+    return g < now.first[u + 1] && !changed[g] ? std::int64_t(g) : -1;
+  };
+  std::vector<FoundPair> kept;
+  for (const FoundPair& p : pairs) {
+    const std::int64_t a = carried(p.a), b = carried(p.b);
+    if (a >= 0 && b >= 0) kept.push_back(found_pair(std::uint32_t(a), std::uint32_t(b), p.distance));
   }
-  const Flat flat = flatten(meshes);
-  CheckReport report;
-  report.triangle_count = flat.size();
-  report.chart_count = flat.chart_count;
+  return kept;
+}
 
+// The union of two disjoint sorted lists, sorted.
+std::vector<FoundPair> merged(std::vector<FoundPair> x, const std::vector<FoundPair>& y) {
+  const auto middle = std::ptrdiff_t(x.size());
+  x.insert(x.end(), y.begin(), y.end());
+  std::inplace_merge(x.begin(), x.begin() + middle, x.end());
+  return x;
+}
+
+// Flipped, zero-area and outside triangles, into `report`; returns each
+// triangle's orientation (0 for zero area or a non-finite UV).
+std::vector<signed char> single_triangle_failures(const Flat& flat, Orientation expected_orientation,
+                                                  CheckReport& report) {
   std::vector<signed char> orient(flat.size());
   std::vector<char> outside(flat.size());
   tbb::parallel_for(std::size_t(0), flat.size(), [&](std::size_t g) {
@@ -253,7 +348,6 @@ CheckReport check_layout(const std::vector<UvMesh>& meshes, const CheckOptions& 
     orient[g] = finite ? static_cast<signed char>(orientation(flat.uv[g])) : 0;
     outside[g] = !finite || !is_inside_unit_square(flat.uv[g]);
   });
-
   std::vector<int> positive(flat.chart_count, 0), negative(flat.chart_count, 0);
   for (std::size_t g = 0; g < flat.size(); ++g) {
     if (orient[g] > 0) ++positive[std::size_t(flat.chart[g])];
@@ -261,8 +355,8 @@ CheckReport check_layout(const std::vector<UvMesh>& meshes, const CheckOptions& 
   }
   for (std::size_t g = 0; g < flat.size(); ++g) {
     const auto c = std::size_t(flat.chart[g]);
-    int expected = options.orientation == Orientation::Clockwise ? -1 : 1;
-    if (options.orientation == Orientation::ChartMajority) expected = negative[c] > positive[c] ? -1 : 1;
+    int expected = expected_orientation == Orientation::Clockwise ? -1 : 1;
+    if (expected_orientation == Orientation::ChartMajority) expected = negative[c] > positive[c] ? -1 : 1;
     if (outside[g]) report.outside.push_back(flat.ref(g));
     if (orient[g] == 0) {
       report.degenerate.push_back(flat.ref(g));
@@ -270,19 +364,54 @@ CheckReport check_layout(const std::vector<UvMesh>& meshes, const CheckOptions& 
       report.flipped.push_back(flat.ref(g));
     }
   }
+  return orient;
+}
 
-  for (const auto& [a, b] : overlapping_pairs(flat, orient)) {
-    report.overlapping.push_back(TrianglePair{flat.ref(a), flat.ref(b)});
+}  // namespace
+
+// The last call's layout and the pairs it found (none before the first).
+struct LayoutCheck::Previous {
+  Flat flat;
+  std::vector<FoundPair> overlapping;
+  std::vector<FoundPair> too_close;
+};
+
+LayoutCheck::LayoutCheck(const CheckOptions& options) : options_(options), previous_(std::make_unique<Previous>()) {
+  if (options.padding > 0.0 && (options.width <= 0 || options.height <= 0)) {
+    throw Error("check_layout", "a padding needs the atlas width and height in texels");
   }
-  if (options.padding > 0.0) {
-    for (const CloseChart& c : close_chart_pairs(flat, options)) {
-      report.too_close.push_back(TrianglePair{flat.ref(c.a), flat.ref(c.b)});
-      if (report.min_chart_distance < 0 || c.distance < report.min_chart_distance) {
-        report.min_chart_distance = c.distance;
-      }
-    }
+}
+
+LayoutCheck::~LayoutCheck() = default;
+
+CheckReport LayoutCheck::check(const std::vector<UvMesh>& meshes) {
+  Flat flat = flatten(meshes);
+  CheckReport report;
+  report.triangle_count = flat.size();
+  report.chart_count = flat.chart_count;
+  const std::vector<signed char> orient = single_triangle_failures(flat, options_.orientation, report);
+
+  const Previous& before = *previous_;
+  const std::vector<char> changed = changed_triangles(flat, before.flat);
+  auto next = std::make_unique<Previous>();
+  next->overlapping =
+      merged(kept_pairs(before.overlapping, before.flat, flat, changed), overlapping_pairs(flat, orient, changed));
+  if (options_.padding > 0.0) {
+    next->too_close =
+        merged(kept_pairs(before.too_close, before.flat, flat, changed), close_chart_pairs(flat, options_, changed));
   }
+  for (const FoundPair& p : next->overlapping) report.overlapping.push_back(TrianglePair{flat.ref(p.a), flat.ref(p.b)});
+  for (const FoundPair& p : next->too_close) {
+    report.too_close.push_back(TrianglePair{flat.ref(p.a), flat.ref(p.b)});
+    if (report.min_chart_distance < 0 || p.distance < report.min_chart_distance) report.min_chart_distance = p.distance;
+  }
+  next->flat = std::move(flat);
+  previous_ = std::move(next);
   return report;
+}
+
+CheckReport check_layout(const std::vector<UvMesh>& meshes, const CheckOptions& options) {
+  return LayoutCheck(options).check(meshes);
 }
 
 namespace {

@@ -191,7 +191,8 @@ RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const 
     report.triangles_in += std::size_t(mesh.F.rows());
     report.meshes_remapped += mesh.has_lightmap_uvs() ? 1 : 0;
   }
-  const check::CheckOptions check_options = layout_check_options(scene, warp);
+  // One check across the rounds: each round re-tests pairs only near what it changed.
+  check::LayoutCheck layout_check(layout_check_options(scene, warp));
   const std::vector<std::size_t> budget = triangle_budgets(scene, warp);
 
   // Each round refines (old layout) where the current warp bends triangles
@@ -212,7 +213,7 @@ RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const 
       old[i] = s.meshes[i].UV1;
       s.meshes[i].UV1 = mapped(current, old[i]);
     }
-    report.validation = check::check_layout(lightmap_views(s), check_options);
+    report.validation = layout_check.check(lightmap_views(s));
     if (report.validation.is_valid() || round == options.max_rounds) break;
     next = mending(report.validation, old, s, warp, options, budget);
     const bool splits = std::any_of(next.split.begin(), next.split.end(), [](auto& f) { return !f.empty(); });
