@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
-#include <utility>
 
 #include <tbb/parallel_for.h>
 
@@ -49,9 +48,7 @@ int chart_count(const std::vector<int>& charts) {
 
 std::vector<char> chart_boundary_triangles(const IndexMatrix& F, const std::vector<int>& charts) {
   // Faces around each vertex (CSR, by counting), then for every edge (a, b)
-  // of a face, the faces around whichever end has fewer that also hold the
-  // other (refinement leaves vertices with hundreds of faces: scanning their
-  // fans for each of their edges was a tenth of remap's time).
+  // of a face, the faces around a that also hold b.
   Eigen::Index n = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) n = std::max<Eigen::Index>(n, F.row(f).maxCoeff() + 1);
   std::vector<std::uint32_t> start(static_cast<std::size_t>(n) + 1, 0);
@@ -67,10 +64,7 @@ std::vector<char> chart_boundary_triangles(const IndexMatrix& F, const std::vect
   std::vector<char> boundary(std::size_t(F.rows()), 0);
   tbb::parallel_for(Eigen::Index(0), F.rows(), [&](Eigen::Index f) {
     for (int k = 0; k < 3 && !boundary[std::size_t(f)]; ++k) {
-      int a = F(f, k), b = F(f, (k + 1) % 3);
-      if (start[std::size_t(a) + 1] - start[std::size_t(a)] > start[std::size_t(b) + 1] - start[std::size_t(b)]) {
-        std::swap(a, b);
-      }
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
       int sharing = 0;       // faces holding edge (a, b), this one included
       bool same_chart = true;
       for (std::uint32_t i = start[std::size_t(a)]; i < start[std::size_t(a) + 1]; ++i) {

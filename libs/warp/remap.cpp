@@ -214,6 +214,7 @@ RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const 
       s.meshes[i].UV1 = mapped(current, old[i]);
     }
     report.validation = layout_check.check(lightmap_views(s));
+    ++report.rounds;
     if (report.validation.is_valid() || round == options.max_rounds) break;
     next = mending(report.validation, old, s, warp, options, budget);
     const bool splits = std::any_of(next.split.begin(), next.split.end(), [](auto& f) { return !f.empty(); });
@@ -265,6 +266,7 @@ std::string report_json(const RemapReport& r) {
   j["refine"] = {{"enabled", r.refine},
                 {"tolerance_texels", r.tolerance},
                 {"rounds", r.refine_rounds}};
+  j["rounds"] = r.rounds;
   j["damping"] = {{"rounds", r.damping_rounds}, {"vertices_damped", r.vertices_damped}, {"min_factor", r.min_damping}};
   j["warp"] = {{"width", r.width}, {"height", r.height}, {"max_displacement_texels", r.max_displacement_texels}};
   j["texel_density_change"] = {{"min", r.density.min}, {"median", r.density.median}, {"max", r.density.max}};

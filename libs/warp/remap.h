@@ -48,6 +48,7 @@ struct RemapReport {
   std::size_t triangles_added = 0;
   std::size_t meshes_remapped = 0;  ///< meshes with lightmap UVs
   int refine_rounds = 0;
+  int rounds = 0;                   ///< check-and-mend rounds (each refines, maps and checks)
   int damping_rounds = 0;           ///< rounds that damped the warp somewhere
   std::size_t vertices_damped = 0;  ///< vertices (of the output) whose warp was damped
   double min_damping = 1;           ///< smallest fraction of the warp a vertex kept
