@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "core/test_scratch.h"
 
 namespace lm::compose {
 namespace {
@@ -114,8 +115,7 @@ std::string random_expression(Rng& rng, int depth) {
 // evaluator mirrors our one documented choice, x / 0 = 0.
 TEST(Expression, AgreesWithPythonsParserOnRandomExpressions) {
   if (!std::filesystem::exists("/usr/bin/python3")) GTEST_SKIP() << "/usr/bin/python3 missing";
-  const auto dir = std::filesystem::temp_directory_path() / "lm-tests" / "compose-expression";
-  std::filesystem::create_directories(dir);
+  const lm::testing::ScratchDir dir;
   Rng rng(7, 0);
   std::vector<std::string> expressions;
   {

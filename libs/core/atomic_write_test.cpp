@@ -7,29 +7,23 @@
 
 #include "core/error.h"
 #include "core/hash.h"
+#include "core/test_scratch.h"
 
 namespace lm {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "lm-core-tests" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 TEST(AtomicWrite, RenamesTheFinishedFileIntoPlace) {
-  const fs::path dir = fresh_dir("rename");
+  const lm::testing::ScratchDir dir;
   const std::string target = (dir / "out.txt").string();
   write_atomically(target, [](const std::string& temporary) { std::ofstream(temporary) << "done"; });
   EXPECT_EQ(read_file_bytes(target), "done");
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator{}), 1);
 }
 
 TEST(AtomicWrite, AFailedWriteLeavesNothingBehind) {
-  const fs::path dir = fresh_dir("failure");
+  const lm::testing::ScratchDir dir;
   const std::string target = (dir / "out.exr").string();
   EXPECT_THROW(write_atomically(target,
                                 [](const std::string& temporary) {
@@ -37,11 +31,11 @@ TEST(AtomicWrite, AFailedWriteLeavesNothingBehind) {
                                   throw Error(temporary, "disk on fire");
                                 }),
                Error);
-  EXPECT_TRUE(fs::is_empty(dir));
+  EXPECT_TRUE(fs::is_empty(dir.path()));
 }
 
 TEST(AtomicWrite, AFailedWriteKeepsTheOldFile) {
-  const fs::path dir = fresh_dir("keep");
+  const lm::testing::ScratchDir dir;
   const std::string target = (dir / "out.txt").string();
   std::ofstream(target) << "old";
   EXPECT_THROW(write_atomically(target, [](const std::string&) { throw Error("x", "y"); }), Error);

@@ -14,18 +14,12 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "core/test_scratch.h"
 
 namespace lm::exr {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "lm-exr-tests" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 Image ramp(int width, int height) {
   Image image(width, height, {"R", "G", "B", "A", "direct.R"});
@@ -44,7 +38,8 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 TEST(Exr, FloatRoundTripIsBitExactWithChannelsAndAttributes) {
-  const std::string path = (fresh_dir("float") / "map.exr").string();
+  const lm::testing::ScratchDir dir;
+  const std::string path = (dir / "map.exr").string();
   const Image image = ramp(7, 5);
   write_exr(path, image, {{"tool", "bake"}, {"options", "--samples 64"}});
   const ExrFile file = read_exr(path);
@@ -56,7 +51,8 @@ TEST(Exr, FloatRoundTripIsBitExactWithChannelsAndAttributes) {
 }
 
 TEST(Exr, HalfKeepsThreeSignificantDigits) {
-  const std::string path = (fresh_dir("half") / "map.exr").string();
+  const lm::testing::ScratchDir dir;
+  const std::string path = (dir / "map.exr").string();
   const Image image = ramp(4, 4);
   write_exr(path, image, {}, PixelType::Half);
   const Image back = read_exr(path).image;
@@ -66,7 +62,8 @@ TEST(Exr, HalfKeepsThreeSignificantDigits) {
 }
 
 TEST(Exr, DataWindowAwayFromTheOriginIsRead) {
-  const std::string path = (fresh_dir("window") / "offset.exr").string();
+  const lm::testing::ScratchDir dir;
+  const std::string path = (dir / "offset.exr").string();
   Imf::Header header(Imath::Box2i({0, 0}, {9, 9}), Imath::Box2i({3, 4}, {4, 5}));
   header.channels().insert("R", Imf::Channel(Imf::FLOAT));
   float texels[4] = {1, 2, 3, 4};
@@ -87,13 +84,14 @@ TEST(Exr, MissingFileIsAnErrorNamingIt) {
 }
 
 TEST(Exr, NotAnExrIsAnError) {
-  const std::string path = (fresh_dir("text") / "notes.exr").string();
+  const lm::testing::ScratchDir dir;
+  const std::string path = (dir / "notes.exr").string();
   std::ofstream(path) << "hello";
   EXPECT_NE(error_of([&] { read_exr(path); }).find("not an OpenEXR file"), std::string::npos);
 }
 
 TEST(Exr, TruncatedFileIsAnErrorNotACrash) {
-  const fs::path dir = fresh_dir("truncated");
+  const lm::testing::ScratchDir dir;
   const std::string whole = (dir / "whole.exr").string(), cut = (dir / "cut.exr").string();
   write_exr(whole, ramp(64, 64));
   const std::string bytes = read_file_bytes(whole);
@@ -103,7 +101,8 @@ TEST(Exr, TruncatedFileIsAnErrorNotACrash) {
 }
 
 TEST(Exr, NanTexelsAreRejected) {
-  const std::string path = (fresh_dir("nan") / "nan.exr").string();
+  const lm::testing::ScratchDir dir;
+  const std::string path = (dir / "nan.exr").string();
   Image image(3, 3, {"R", "G", "B", "A"});
   image.channel("G").texels[4] = std::numeric_limits<float>::quiet_NaN();
   image.channel("G").texels[5] = std::numeric_limits<float>::infinity();
@@ -112,7 +111,8 @@ TEST(Exr, NanTexelsAreRejected) {
 }
 
 TEST(Exr, AbsurdSizeIsRejectedBeforeReadingPixels) {
-  const std::string path = (fresh_dir("huge") / "huge.exr").string();
+  const lm::testing::ScratchDir dir;
+  const std::string path = (dir / "huge.exr").string();
   Imf::Header header(kMaxDimension + 1, 1);
   header.channels().insert("R", Imf::Channel(Imf::FLOAT));
   std::vector<float> row(kMaxDimension + 1, 0.0f);

@@ -5,13 +5,13 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/test_scratch.h"
 
 namespace lm::exr {
 namespace {
 
 TEST(Png, RoundTripQuantisesTo8Bits) {
-  const auto dir = std::filesystem::temp_directory_path() / "lm-png-tests";
-  std::filesystem::create_directories(dir);
+  const lm::testing::ScratchDir dir;
   const std::string path = (dir / "ramp.png").string();
   Image image(4, 2, {"R", "G", "B"});
   for (std::size_t i = 0; i < image.texel_count(); ++i) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/test_scratch.h"
 #include "exr/exr_io.h"
 
 namespace lm::warp {
@@ -115,8 +116,7 @@ TEST(WarpGrid, BadWarpsAreRejectedNamingTheNodeOrCell) {
 }
 
 TEST(ReadWarp, FileForAnotherResolutionIsRejected) {
-  const auto dir = std::filesystem::temp_directory_path() / "lm-warp-test";
-  std::filesystem::create_directories(dir);
+  const lm::testing::ScratchDir dir;
   const std::string path = (dir / "warp64.exr").string();
   exr::write_exr(path, warp_image(identity_warp(64, 64)));
   EXPECT_EQ(read_warp(path, 64, 64).width, 64);

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/test_scratch.h"
 #include "exr/exr_io.h"
 #include "scene/scene_io.h"
 
@@ -24,7 +25,8 @@ std::string format_of(const fs::path& file) {
 }
 
 void read_as(const std::string& format, const fs::path& file) {
-  const fs::path copy = fs::temp_directory_path() / ("lm-fuzz-regression." + format);
+  const lm::testing::ScratchDir dir;
+  const fs::path copy = dir / ("input." + format);
   fs::copy_file(file, copy, fs::copy_options::overwrite_existing);
   if (format == "exr")
     lm::exr::read_exr(copy.string());
