@@ -17,9 +17,7 @@ inline std::vector<UvMesh> lightmap_layout(const scene::Scene& scene) {
   std::vector<UvMesh> layout(scene.meshes.size());
   for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
     const scene::Mesh& mesh = scene.meshes[i];
-    const bool emitter = mesh.material >= 0 && std::size_t(mesh.material) < scene.materials.size() &&
-                         scene.materials[std::size_t(mesh.material)].is_emitter();
-    if (!emitter && mesh.has_lightmap_uvs()) layout[i] = UvMesh{&mesh.UV1, &mesh.F, nullptr};
+    if (scene.is_in_lightmap(mesh)) layout[i] = UvMesh{&mesh.UV1, &mesh.F, nullptr};
   }
   return layout;
 }

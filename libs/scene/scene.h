@@ -94,6 +94,9 @@ struct Scene {
   const Material& material_of(const Mesh& mesh) const;
   /// Receivers get lightmap texels; emitters are lights, not receivers.
   bool is_receiver(const Mesh& mesh) const { return !material_of(mesh).is_emitter(); }
+  /// A receiver with lightmap UVs: what the atlas lays out (an emitter's
+  /// TEXCOORD_1, if the file has one, is no part of it).
+  bool is_in_lightmap(const Mesh& mesh) const { return is_receiver(mesh) && mesh.has_lightmap_uvs(); }
 };
 
 /// World-space positions of a mesh (#V×3, metres).

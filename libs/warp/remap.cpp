@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
+#include "check/scene_layout.h"
 #include "core/error.h"
 #include "core/float_store.h"
 #include "warp/refine.h"
@@ -14,14 +15,6 @@ namespace lm::warp {
 namespace {
 
 using scene::MatrixX2d;
-
-std::vector<check::UvMesh> lightmap_views(const scene::Scene& s) {
-  std::vector<check::UvMesh> views(s.meshes.size());
-  for (std::size_t i = 0; i < s.meshes.size(); ++i) {
-    if (s.meshes[i].has_lightmap_uvs()) views[i] = check::UvMesh{&s.meshes[i].UV1, &s.meshes[i].F, nullptr};
-  }
-  return views;
-}
 
 MatrixX2d mapped(const WarpGrid& warp, const MatrixX2d& uv) {
   MatrixX2d out(uv.rows(), 2);
@@ -40,7 +33,7 @@ DensityChange density_change(const scene::Scene& s, const std::vector<MatrixX2d>
   std::vector<double> ratios;
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const scene::Mesh& m = s.meshes[i];
-    if (!m.has_lightmap_uvs()) continue;
+    if (!s.is_in_lightmap(m)) continue;
     for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
       const double before = area(old[i], m.F, f);
       if (before > 0) ratios.push_back(area(m.UV1, m.F, f) / before);
@@ -122,7 +115,7 @@ std::vector<std::size_t> triangle_budgets(const scene::Scene& s, const WarpGrid&
   std::vector<std::size_t> budget(s.meshes.size(), 0);
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const scene::Mesh& m = s.meshes[i];
-    if (!m.has_lightmap_uvs()) continue;
+    if (!s.is_in_lightmap(m)) continue;
     double texels = 0;
     for (Eigen::Index f = 0; f < m.F.rows(); ++f) texels += area(m.UV1, m.F, f) * warp.width * warp.height;
     const auto n = std::size_t(m.F.rows());
@@ -189,7 +182,7 @@ RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const 
   for (const scene::Mesh& mesh : scene.meshes) {
     report.vertices_in += std::size_t(mesh.V.rows());
     report.triangles_in += std::size_t(mesh.F.rows());
-    report.meshes_remapped += mesh.has_lightmap_uvs() ? 1 : 0;
+    report.meshes_remapped += scene.is_in_lightmap(mesh) ? 1 : 0;
   }
   // One check across the rounds: each round re-tests pairs only near what it changed.
   check::LayoutCheck layout_check(layout_check_options(scene, warp));
@@ -205,7 +198,7 @@ RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const 
   next.split.resize(s.meshes.size());
   for (int round = 0;; ++round) {
     for (std::size_t i = 0; i < s.meshes.size(); ++i) {
-      if (!s.meshes[i].has_lightmap_uvs()) continue;
+      if (!s.is_in_lightmap(s.meshes[i])) continue;
       if (round > 0) s.meshes[i].UV1 = old[i];
       if (options.refine) {
         report.refine_rounds += refine_in_place(s.meshes[i], current, options, budget[i], next.split[i]);
@@ -213,7 +206,7 @@ RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const 
       old[i] = s.meshes[i].UV1;
       s.meshes[i].UV1 = mapped(current, old[i]);
     }
-    report.validation = layout_check.check(lightmap_views(s));
+    report.validation = layout_check.check(check::lightmap_layout(s));
     ++report.rounds;
     if (report.validation.is_valid() || round == options.max_rounds) break;
     next = mending(report.validation, old, s, warp, options, budget);
@@ -248,7 +241,8 @@ Eigen::Vector2d remapped_uv(const WarpGrid& warp, const Eigen::Vector2d& uv) {
 RemapResult remap_scene(const scene::Scene& scene, const WarpGrid& warp, const RemapOptions& options) {
   RemapResult result = remap_rounds(scene, warp, options);
   if (!result.report.validation.is_valid()) {
-    const check::CheckReport input = check::check_layout(lightmap_views(scene), layout_check_options(scene, warp));
+    const check::CheckReport input =
+        check::check_layout(check::lightmap_layout(scene), layout_check_options(scene, warp));
     std::string message = "remapped lightmap layout fails validation: " + result.report.validation.describe();
     if (!input.is_valid()) message += " (the input layout already fails: " + input.describe() + ")";
     throw Error(scene.source_path, message);

@@ -132,6 +132,24 @@ TEST(RemapScene, CurvedWarpOverlapsUnrefinedAndValidatesRefined) {
   EXPECT_GT(r.report.density.max, 1.0);
 }
 
+TEST(RemapScene, AnEmittersOwnLightmapUvsAreNoPartOfTheLayout) {
+  // A file may give an emitter a TEXCOORD_1 (unwrap drops it; an exporter
+  // may not), here right over the receiver's chart. bake gives emitters no
+  // texels, so remap neither checks nor warps them.
+  scene::Scene in = twisted_chart_scene();
+  scene::Material light;
+  light.emission = {5, 5, 5};
+  in.materials.push_back(light);
+  scene::Mesh emitter = grid_mesh(check::grid_layout(2, 2, 0.3, 0.3, 0.7, 0.7), "emitter");
+  emitter.material = int(in.materials.size()) - 1;
+  in.meshes.push_back(emitter);
+  const RemapResult r = remap_scene(in, testing::twist_warp(128, 2 * M_PI, 0.28), {});
+  EXPECT_TRUE(r.report.validation.is_valid()) << r.report.validation.describe();
+  EXPECT_EQ(r.report.meshes_remapped, 1u);
+  EXPECT_TRUE(same_bytes(r.scene.meshes[1].UV1, emitter.UV1));
+  EXPECT_EQ(r.scene.meshes[1].F, emitter.F);
+}
+
 TEST(RemapScene, RefinementStaysWithinTheTriangleBudget) {
   // A full turn: the old criterion split down to slivers of a texel's
   // fraction here; now no edge under a texel is split, and only failing
