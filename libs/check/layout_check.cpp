@@ -31,6 +31,14 @@ struct Box {
   std::size_t id() const { return index; }
 };
 
+// A mesh's triangles and what follows from them alone: its charts and which
+// triangles lie on a chart's boundary.
+struct Topology {
+  IndexMatrix F;
+  std::vector<int> charts;
+  std::vector<char> boundary;
+};
+
 // All meshes' triangles in one numbering.
 struct Flat {
   std::vector<int> mesh_of_first;       // mesh index per used mesh
@@ -41,6 +49,7 @@ struct Flat {
   std::vector<UvTriangle> uv;           // per triangle
   std::vector<std::array<std::uint32_t, 3>> vertex;  // per triangle: vertices, numbered across meshes
   std::vector<char> boundary;           // per triangle: on its chart's boundary
+  std::vector<Topology> topology;       // per used mesh whose charts were not given
   std::size_t chart_count = 0;
 
   std::size_t size() const { return uv.size(); }
@@ -70,7 +79,26 @@ void require_valid_indices(const UvMesh& mesh, int index) {
   }
 }
 
-Flat flatten(const std::vector<UvMesh>& meshes) {
+// The charts (given, or connected through shared vertices) and boundary
+// triangles of the used mesh in slot u; computed charts are reused from
+// `before` when it held the same triangles there (remap's rounds leave most
+// meshes' triangles as they were, and the boundary was a tenth of a round).
+Topology topology_of(const UvMesh& mesh, std::size_t u, const Flat& before, int mesh_index) {
+  Topology t;
+  if (mesh.charts) {
+    t.charts = *mesh.charts;  // t.F stays empty: given charts are never reused
+  } else {
+    const bool same_slot = u < before.topology.size() && before.mesh_of_first[u] == mesh_index;
+    const Topology* last = same_slot ? &before.topology[u] : nullptr;
+    if (last && last->F.rows() == mesh.F->rows() && mesh.F->rows() > 0 && last->F == *mesh.F) return *last;
+    t.F = *mesh.F;
+    t.charts = connected_charts(*mesh.F, mesh.UV->rows());
+  }
+  t.boundary = chart_boundary_triangles(*mesh.F, t.charts);
+  return t;
+}
+
+Flat flatten(const std::vector<UvMesh>& meshes, const Flat& before) {
   Flat flat;
   std::size_t total = 0;
   for (std::size_t m = 0; m < meshes.size(); ++m) {
@@ -88,8 +116,9 @@ Flat flatten(const std::vector<UvMesh>& meshes) {
   flat.boundary.resize(total);
   for (std::size_t u = 0; u + 1 < flat.first.size(); ++u) {
     const UvMesh& mesh = meshes[std::size_t(flat.mesh_of_first[u])];
-    const std::vector<int> charts = mesh.charts ? *mesh.charts : connected_charts(*mesh.F, mesh.UV->rows());
-    const std::vector<char> boundary = chart_boundary_triangles(*mesh.F, charts);
+    flat.topology.push_back(topology_of(mesh, u, before, flat.mesh_of_first[u]));
+    const std::vector<int>& charts = flat.topology.back().charts;
+    const std::vector<char>& boundary = flat.topology.back().boundary;
     const std::size_t base = flat.first[u];
     const std::size_t chart_base = flat.chart_count;
     const auto vertex_base = std::uint32_t(vertex_count);
@@ -385,7 +414,7 @@ LayoutCheck::LayoutCheck(const CheckOptions& options) : options_(options), previ
 LayoutCheck::~LayoutCheck() = default;
 
 CheckReport LayoutCheck::check(const std::vector<UvMesh>& meshes) {
-  Flat flat = flatten(meshes);
+  Flat flat = flatten(meshes, previous_->flat);
   CheckReport report;
   report.triangle_count = flat.size();
   report.chart_count = flat.chart_count;
