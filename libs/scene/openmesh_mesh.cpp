@@ -117,8 +117,12 @@ TriMesh to_openmesh(const Mesh& mesh, Frame frame) {
   }
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     add_face_or_split(trimesh, {F(f, 0), F(f, 1), F(f, 2)}, static_cast<int>(f), source_vertex, source_face);
-  trimesh.update_face_normals();
-  if (!has_normals) trimesh.update_vertex_normals();
+  // Face normals only to make the missing vertex normals: refinement never
+  // reads them, and computing them was an eighth of building its mesh.
+  if (!has_normals) {
+    trimesh.update_face_normals();
+    trimesh.update_vertex_normals();
+  }
   return trimesh;
 }
 
