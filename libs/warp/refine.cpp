@@ -217,9 +217,15 @@ double longest_edge_texels(const WarpGrid& warp, const Vec2& a, const Vec2& b, c
 RefineResult refine_for_warp(const scene::Mesh& mesh, const WarpGrid& warp, const RefineOptions& options,
                              const std::vector<int>& forced) {
   RefineResult result;
-  // Fast path: most meshes need no split at all, and then stay as they are.
   const auto& UV = mesh.UV1;
   const auto& F = mesh.F;
+  // A mesh that has used up its budget stays as it is (remap's later rounds
+  // rebuilt such meshes in OpenMesh every round to split nothing).
+  if (splits_within_budget(std::size_t(F.rows()), options.max_triangles) == 0) {
+    result.mesh = mesh;
+    return result;
+  }
+  // Fast path: most meshes need no split at all, and then stay as they are.
   std::vector<char> needs(std::size_t(F.rows()), 0);
   tbb::parallel_for(Eigen::Index(0), F.rows(), [&](Eigen::Index f) {
     const Vec2 a = UV.row(F(f, 0)).transpose(), b = UV.row(F(f, 1)).transpose(), c = UV.row(F(f, 2)).transpose();

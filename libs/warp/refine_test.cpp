@@ -136,6 +136,17 @@ TEST(RefineForWarp, StopsAtTheTriangleBudgetAndSplitsNoShortEdge) {
   }
 }
 
+TEST(RefineForWarp, AMeshAtItsBudgetStaysAsItIsEvenWithForcedTriangles) {
+  const scene::Mesh m = stored_grid_mesh(4, 0.2, 0.8);
+  RefineOptions full;
+  full.max_triangles = std::size_t(m.F.rows()) + 1;  // room for no split (a split adds up to two)
+  const RefineResult r = refine_for_warp(m, testing::twist_warp(64, 2 * M_PI, 0.3), full, {0, 1, 2, 3});
+  EXPECT_EQ(r.splits, 0u);
+  EXPECT_EQ(r.rounds, 0);
+  EXPECT_EQ(r.mesh.F, m.F);
+  EXPECT_EQ(r.mesh.UV1, m.UV1);
+}
+
 // Separate counter-clockwise slivers, float32 UVs as a file holds them, a few
 // texels long and thinner than a float ulp (6e-8 near 0.5, 6e-5 texel at
 // 1024²): what a strongly anisotropic pass leaves for the next one.
