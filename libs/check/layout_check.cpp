@@ -49,7 +49,7 @@ struct Flat {
   std::vector<UvTriangle> uv;           // per triangle
   std::vector<std::array<std::uint32_t, 3>> vertex;  // per triangle: vertices, numbered across meshes
   std::vector<char> boundary;           // per triangle: on its chart's boundary
-  std::vector<Topology> topology;       // per used mesh whose charts were not given
+  std::vector<Topology> topology;       // per used mesh
   std::size_t chart_count = 0;
 
   std::size_t size() const { return uv.size(); }

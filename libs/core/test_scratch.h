@@ -1,6 +1,6 @@
 // A scratch folder for a library test's files: named after the process and
 // the running test, so that two test runs at once (two build trees, two CI
-// clones) never share one, and removed when the test ends.
+// clones) never share one, and removed with the object.
 #pragma once
 
 #include <unistd.h>
@@ -14,11 +14,11 @@ namespace lm::testing {
 
 class ScratchDir {
  public:
-  /// A fresh empty folder; `name` tells apart several in one test.
-  explicit ScratchDir(const std::string& name = "files") {
+  /// A fresh empty folder.
+  ScratchDir() {
     const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
     path_ = std::filesystem::temp_directory_path() / ("lm-tests-" + std::to_string(::getpid())) /
-            (std::string(test->test_suite_name()) + "." + test->name() + "." + name);
+            (std::string(test->test_suite_name()) + "." + test->name());
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

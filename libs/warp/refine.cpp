@@ -94,7 +94,9 @@ scene::Mesh rebuilt(const scene::Mesh& source, const scene::TriMesh& m,
     for (const auto v : m.fv_range(f)) F(f.idx(), k++) = v.idx();
   }
   scene::Mesh out = scene::with_blended_vertices(source, blends, F);
-  for (const auto v : m.vertices()) out.UV1.row(v.idx()) = texcoord(m, v).transpose();
+  if (out.UV1.rows() == Eigen::Index(m.n_vertices())) {
+    for (const auto v : m.vertices()) out.UV1.row(v.idx()) = texcoord(m, v).transpose();
+  }
   // Renormalising a copied normal may move its last bit: copies stay exact.
   for (std::size_t i = 0; i < blends.size(); ++i) {
     if (blends[i].weight[0] != 1.0) continue;
