@@ -13,4 +13,16 @@ inline double stored_as_float(double x) {
   return stored;
 }
 
+/// stored_as_float as a function object, for Eigen's unaryExpr.
+struct StoredAsFloat {
+  double operator()(double x) const { return stored_as_float(x); }
+};
+
+/// Every coefficient of an Eigen vector or matrix (a UV, a mesh's UVs)
+/// rounded to float the same way.
+template <class Matrix>
+auto stored_as_float(const Matrix& m) -> decltype(m.unaryExpr(StoredAsFloat{}).eval()) {
+  return m.unaryExpr(StoredAsFloat{}).eval();
+}
+
 }  // namespace lm

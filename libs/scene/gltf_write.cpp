@@ -333,7 +333,7 @@ struct Writer {
     if (normalized) accessor["normalized"] = true;
     if (bounds && values.rows() > 0) {
       // min/max of the values as stored, as the spec requires for POSITION.
-      const Eigen::MatrixXd stored = values.unaryExpr([](double x) { return stored_as_float(x); });
+      const Eigen::MatrixXd stored = stored_as_float(values);
       Json lo = Json::array(), hi = Json::array();
       for (int c = 0; c < components; ++c) {
         lo.push_back(stored.col(c).minCoeff());

@@ -58,10 +58,7 @@ Vec2 texcoord(const scene::TriMesh& m, OpenMesh::VertexHandle v) {
 
 // The midpoint of an edge's UVs as the file will store it (float32), so that
 // what refinement checks is what remap maps and writes.
-Vec2 stored_midpoint(const Vec2& a, const Vec2& b) {
-  const Vec2 mid = 0.5 * (a + b);
-  return {stored_as_float(mid.x()), stored_as_float(mid.y())};
-}
+Vec2 stored_midpoint(const Vec2& a, const Vec2& b) { return stored_as_float(Vec2(0.5 * (a + b))); }
 
 // True when splitting edge `e` at `mid` leaves every child turning the way its
 // parent triangle does. A sliver thinner than a float ulp fails it: the

@@ -20,7 +20,7 @@ Eigen::Vector2d uv_of(const scene::Mesh& m, int v) { return m.UV1.row(v).transpo
 // UVs refinement adds are float32 too).
 scene::Mesh stored_grid_mesh(int n, double lo, double hi) {
   check::GridLayout g = check::grid_layout(n, n, lo, lo, hi, hi);
-  g.UV = g.UV.unaryExpr([](double x) { return stored_as_float(x); });
+  g.UV = stored_as_float(g.UV);
   return grid_mesh(g);
 }
 
@@ -153,16 +153,15 @@ TEST(RefineForWarp, AMeshAtItsBudgetStaysAsItIsEvenWithForcedTriangles) {
 scene::Mesh sub_ulp_slivers(int count, int resolution) {
   std::mt19937 random(7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  auto stored = [](const Eigen::Vector2d& p) { return Eigen::Vector2d(stored_as_float(p.x()), stored_as_float(p.y())); };
   scene::Mesh m;
   m.UV1.resize(3 * count, 2);
   m.F.resize(count, 3);
   for (int t = 0; t < count;) {
     const double angle = 2 * M_PI * unit(random);
     const Eigen::Vector2d along(std::cos(angle), std::sin(angle)), across(-along.y(), along.x());
-    const Eigen::Vector2d a = stored({0.1 + 0.8 * unit(random), 0.1 + 0.8 * unit(random)});
-    const Eigen::Vector2d b = stored(a + 3.0 / resolution * along);
-    const Eigen::Vector2d c = stored(0.5 * (a + b) + (0.05 + unit(random)) * 6e-8 * across);
+    const Eigen::Vector2d a = stored_as_float(Eigen::Vector2d(0.1 + 0.8 * unit(random), 0.1 + 0.8 * unit(random)));
+    const Eigen::Vector2d b = stored_as_float(Eigen::Vector2d(a + 3.0 / resolution * along));
+    const Eigen::Vector2d c = stored_as_float(Eigen::Vector2d(0.5 * (a + b) + (0.05 + unit(random)) * 6e-8 * across));
     if (check::orientation({a, b, c}) != 1) continue;
     for (int k = 0; k < 3; ++k) m.F(t, k) = 3 * t + k;
     m.UV1.row(3 * t) = a.transpose();

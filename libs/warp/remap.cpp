@@ -234,8 +234,7 @@ Eigen::Vector2d remapped_uv(const WarpGrid& warp, const Eigen::Vector2d& uv) {
   // damped to the identity it was validated as it was and written rounded
   // (slivers there turned over in the file: small_occluders' third pass at
   // 1024², session 8).
-  const Eigen::Vector2d w = warp.map(uv);
-  return {stored_as_float(w.x()), stored_as_float(w.y())};
+  return stored_as_float(warp.map(uv));
 }
 
 RemapResult remap_scene(const scene::Scene& scene, const WarpGrid& warp, const RemapOptions& options) {

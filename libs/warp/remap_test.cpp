@@ -355,7 +355,7 @@ TEST(RemapScene, StoresTheUvsAFileHoldsSoItValidatesWhatItWrites) {
   const RemapResult r = remap_scene(in, testing::twist_warp(64, 1.0, 0.3, {0.5, 0.5}), {});
   for (std::size_t i = 0; i < in.meshes.size(); ++i) {
     const auto& uv = r.scene.meshes[i].UV1;
-    EXPECT_EQ(scene::MatrixX2d(uv.unaryExpr([](double x) { return stored_as_float(x); })), uv) << "mesh " << i;
+    EXPECT_EQ(stored_as_float(uv), uv) << "mesh " << i;
   }
   // Where the warp leaves a point in place, a coordinate that is no float
   // (refinement puts vertices between float ones) is rounded as well, and

@@ -57,7 +57,7 @@ inline scene::Scene scene_of(std::vector<scene::Mesh> meshes, int resolution, in
 /// `s` as a glTF file holds it: lightmap UVs in float32 (remap rounds what
 /// it writes, so only float UVs can come out bit for bit).
 inline scene::Scene as_stored(scene::Scene s) {
-  for (scene::Mesh& m : s.meshes) m.UV1 = m.UV1.unaryExpr([](double x) { return stored_as_float(x); });
+  for (scene::Mesh& m : s.meshes) m.UV1 = stored_as_float(m.UV1);
   return s;
 }
 
