@@ -229,11 +229,9 @@ RemapResult remap_rounds(const scene::Scene& scene, const WarpGrid& warp, const 
 }
 
 Eigen::Vector2d remapped_uv(const WarpGrid& warp, const Eigen::Vector2d& uv) {
-  // A coordinate the warp leaves in place is rounded too: a vertex that
-  // refinement made (an edge's midpoint) is no float, and where the warp is
-  // damped to the identity it was validated as it was and written rounded
-  // (slivers there turned over in the file: small_occluders' third pass at
-  // 1024², session 8).
+  // Coordinates the warp leaves in place are rounded too: validating a
+  // double and writing its float let slivers turn over in the file
+  // (small_occluders' third pass at 1024², session 8).
   return stored_as_float(warp.map(uv));
 }
 

@@ -46,7 +46,7 @@ struct RemapReport {
   std::size_t vertices_in = 0, vertices_out = 0;
   std::size_t triangles_in = 0, triangles_out = 0;
   std::size_t triangles_added = 0;
-  std::size_t meshes_remapped = 0;  ///< meshes with lightmap UVs
+  std::size_t meshes_remapped = 0;  ///< receivers with lightmap UVs (Scene::is_in_lightmap)
   int refine_rounds = 0;
   int rounds = 0;                   ///< check-and-mend rounds (each refines, maps and checks)
   int damping_rounds = 0;           ///< rounds that damped the warp somewhere
@@ -69,8 +69,9 @@ struct RemapResult {
 /// Where remap sends old lightmap UV `uv`: warp.map(uv) rounded to float32,
 /// as a glTF file stores it, so that what remap validates is what it writes
 /// (two charts 1.999 texels apart in double were 1.998998 apart in the
-/// file). A float coordinate the warp leaves in place stays bit for bit; one
-/// that is no float (a vertex refinement made) is rounded as well.
+/// file). A float coordinate the warp leaves in place stays bit for bit, and
+/// one that is no float (a caller's double UVs) is rounded as well; the
+/// vertices refinement makes are floats already (refine.h).
 Eigen::Vector2d remapped_uv(const WarpGrid& warp, const Eigen::Vector2d& uv);
 
 /// What remap_scene does before its verdict: refines (when asked), maps,

@@ -358,8 +358,7 @@ TEST(RemapScene, StoresTheUvsAFileHoldsSoItValidatesWhatItWrites) {
     EXPECT_EQ(stored_as_float(uv), uv) << "mesh " << i;
   }
   // Where the warp leaves a point in place, a coordinate that is no float
-  // (refinement puts vertices between float ones) is rounded as well, and
-  // a float stays bit for bit.
+  // (a caller's double UVs) is rounded as well, and a float stays bit for bit.
   const float a = 0.1f, b = std::nextafter(a, 1.0f);
   const Eigen::Vector2d between(0.75 * double(a) + 0.25 * double(b), double(a));
   const Eigen::Vector2d stored = remapped_uv(identity_warp(8, 8), between);
