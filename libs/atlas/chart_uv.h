@@ -17,6 +17,7 @@ struct ChartUV {
   std::vector<std::array<int, 3>> tri;          ///< local vertex of each corner, counter-clockwise
   std::vector<Eigen::Vector3d> xyz;             ///< #local vertices: world positions, metres
   std::vector<Eigen::Vector2d> uv;              ///< #local vertices: chart (metres) or atlas UVs
+  int page = 0;                                 ///< the lightmap page it is packed on
 
   double surface_area() const;  ///< m²
   double uv_area() const;       ///< signed, in the units of uv

@@ -4,6 +4,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <numeric>
 #include <unordered_map>
 
@@ -106,7 +107,40 @@ Candidate make_candidate(const Item& item, double angle, double density, const P
 struct Placement {
   int candidate = -1;
   int x = 0, y = 0;
+  int page = 0;
 };
+
+// The outcome of one chart's sweep down the rows.
+struct Sweep {
+  Placement placement;           // candidate -1: it fits nowhere
+  std::vector<int> rejected_to;  // per orientation: it fits at no row above this one
+};
+
+// Where one chart fits on `atlas`, among its orientations `cands`, reaching
+// least far down. Orientation k is tried from row start[k] on; all of them
+// sweep the rows together.
+Sweep lowest_placement(const std::vector<Candidate>& cands, const std::vector<int>& start, const Occupancy& atlas,
+                           int resolution) {
+  int min_height = INT_MAX;
+  for (const Candidate& k : cands) min_height = std::min(min_height, k.shape.raw.height);
+  Sweep sweep;
+  Placement& best = sweep.placement;
+  int best_bottom = INT_MAX;
+  sweep.rejected_to = start;
+  std::vector<int> hint(cands.size(), 0);
+  for (int y = *std::min_element(start.begin(), start.end()); y + min_height <= resolution && y + min_height < best_bottom; ++y)
+    for (size_t k = 0; k < cands.size(); ++k) {
+      if (y < start[k] || sweep.rejected_to[k] < y || y + cands[k].shape.raw.height >= best_bottom) continue;
+      const int x = atlas.first_fit_in_row(cands[k].shape, y, hint[k]);
+      if (x < 0) {
+        sweep.rejected_to[k] = y + 1;
+        continue;
+      }
+      best_bottom = y + cands[k].shape.raw.height;
+      best.candidate = int(k), best.x = x, best.y = y;
+    }
+  return sweep;
+}
 
 struct Attempt {
   bool fits = false;
@@ -138,32 +172,15 @@ Attempt try_pack(const std::vector<Item>& items, const std::vector<int>& order, 
     if (remaining > atlas.free_texels()) return a;
     const auto& cands = a.candidates[i];
     std::vector<int> start(cands.size());
-    int min_height = INT_MAX;
-    for (size_t k = 0; k < cands.size(); ++k) {
-      start[k] = first_row.count(cands[k].hash) ? first_row[cands[k].hash] : 0;
-      min_height = std::min(min_height, cands[k].shape.raw.height);
-    }
-    // All orientations sweep the rows together; keep the one that reaches least far down.
-    Placement best;
-    int best_bottom = INT_MAX;
-    std::vector<int> rejected_to = start, hint(cands.size(), 0);
-    for (int y = *std::min_element(start.begin(), start.end()); y + min_height <= o.resolution && y + min_height < best_bottom; ++y)
-      for (size_t k = 0; k < cands.size(); ++k) {
-        if (y < start[k] || rejected_to[k] < y || y + cands[k].shape.raw.height >= best_bottom) continue;
-        const int x = atlas.first_fit_in_row(cands[k].shape, y, hint[k]);
-        if (x < 0) {
-          rejected_to[k] = y + 1;
-          continue;
-        }
-        best_bottom = y + cands[k].shape.raw.height;
-        best = {int(k), x, y};
-      }
+    for (size_t k = 0; k < cands.size(); ++k) start[k] = first_row.count(cands[k].hash) ? first_row[cands[k].hash] : 0;
+    const Sweep sweep = lowest_placement(cands, start, atlas, o.resolution);
+    const Placement& best = sweep.placement;
     if (best.candidate < 0) return a;
-    for (size_t k = 0; k < cands.size(); ++k) first_row[cands[k].hash] = std::max(start[k], rejected_to[k]);
+    for (size_t k = 0; k < cands.size(); ++k) first_row[cands[k].hash] = std::max(start[k], sweep.rejected_to[k]);
     atlas.mark(cands[best.candidate].shape.raw, best.x, best.y);
     remaining -= texels[i];
     a.placement[i] = best;
-    a.bottom = std::max(a.bottom, best_bottom);
+    a.bottom = std::max(a.bottom, best.y + cands[best.candidate].shape.raw.height);
   }
   a.fits = true;
   a.placed_share = 1;
@@ -178,7 +195,98 @@ void apply(std::vector<ChartUV>& charts, const Attempt& a, double density, int r
     const Eigen::Vector2d offset = k.shift + Eigen::Vector2d(p.x, p.y);
     for (auto& uv : charts[i].uv)
       uv = (Eigen::Vector2d(cs * uv.x() - sn * uv.y(), sn * uv.x() + cs * uv.y()) + offset) / resolution;
+    charts[i].page = p.page;
   }
+}
+
+// The charts of one mesh, which share its page, and the texels they cover.
+struct MeshCharts {
+  int mesh = -1;
+  std::vector<int> charts;  // largest first
+  long long texels = 0;
+};
+
+std::vector<MeshCharts> charts_by_mesh(const std::vector<Item>& items, const std::vector<int>& order, const Attempt& a) {
+  std::map<int, MeshCharts> by_mesh;
+  for (int i : order) {
+    MeshCharts& m = by_mesh[items[std::size_t(i)].chart->mesh];
+    m.mesh = items[std::size_t(i)].chart->mesh;
+    m.charts.push_back(i);
+    m.texels += a.candidates[std::size_t(i)][0].shape.raw.texels();
+  }
+  std::vector<MeshCharts> meshes;
+  for (auto& [mesh, charts] : by_mesh) meshes.push_back(std::move(charts));
+  std::stable_sort(meshes.begin(), meshes.end(), [](const MeshCharts& x, const MeshCharts& y) { return x.texels > y.texels; });
+  return meshes;
+}
+
+// Places every chart of `mesh` on `page` (a copy: the page changes only when
+// all of them fit), each at its lowest row.
+bool place_mesh(const MeshCharts& mesh, int page_index, Occupancy& page, Attempt& a, int resolution) {
+  if (mesh.texels > page.free_texels()) return false;
+  Occupancy trial = page;
+  std::vector<Placement> placed;
+  for (int i : mesh.charts) {
+    const auto& cands = a.candidates[std::size_t(i)];
+    Placement p = lowest_placement(cands, std::vector<int>(cands.size(), 0), trial, resolution).placement;
+    if (p.candidate < 0) return false;
+    trial.mark(cands[std::size_t(p.candidate)].shape.raw, p.x, p.y);
+    p.page = page_index;
+    placed.push_back(p);
+  }
+  for (std::size_t c = 0; c < mesh.charts.size(); ++c) a.placement[std::size_t(mesh.charts[c])] = placed[c];
+  page = std::move(trial);
+  return true;
+}
+
+// The pages, opened as needed: `mesh` on the first that holds it whole.
+class Pages {
+ public:
+  Pages(const PackOptions& o, Attempt& a) : o_(o), a_(a) {}
+
+  bool place_on_open_page(const MeshCharts& mesh) {
+    for (std::size_t p = 0; p < pages_.size(); ++p)
+      if (place_mesh(mesh, int(p), pages_[p], a_, o_.resolution)) return true;
+    return false;
+  }
+
+  bool place_on_new_page(const MeshCharts& mesh) {
+    Occupancy page(o_.resolution);
+    if (!place_mesh(mesh, int(pages_.size()), page, a_, o_.resolution)) return false;
+    if (int(pages_.size()) == o_.max_pages)
+      throw Error(std::to_string(o_.max_pages) + " lightmap pages of " + std::to_string(o_.resolution) + "x" +
+                  std::to_string(o_.resolution) + " cannot hold the charts at " + std::to_string(o_.texels_per_unit) +
+                  " texels per unit (raise --max-pages or lower --texels-per-unit)");
+    pages_.push_back(std::move(page));
+    return true;
+  }
+
+  int count() const { return int(pages_.size()); }
+
+ private:
+  const PackOptions& o_;
+  Attempt& a_;
+  std::vector<Occupancy> pages_;
+};
+
+// Pages for charts that do not fit one atlas at their density: meshes,
+// largest first, each on the first page that holds all its charts (a mesh
+// on one page is drawn with one lightmap), a new page when none does. A
+// mesh larger than a page is split between pages chart by chart (unwrap
+// writes a primitive per page).
+int pack_pages(const std::vector<Item>& items, const std::vector<int>& order, const PackOptions& o, Attempt& a) {
+  Pages pages(o, a);
+  for (const MeshCharts& mesh : charts_by_mesh(items, order, a)) {
+    if (pages.place_on_open_page(mesh) || pages.place_on_new_page(mesh)) continue;
+    for (int chart : mesh.charts) {
+      const MeshCharts alone{mesh.mesh, {chart}, a.candidates[std::size_t(chart)][0].shape.raw.texels()};
+      if (!pages.place_on_open_page(alone) && !pages.place_on_new_page(alone))
+        throw Error("a chart of mesh " + std::to_string(mesh.mesh) + " is larger than a " + std::to_string(o.resolution) +
+                    "x" + std::to_string(o.resolution) + " page at " + std::to_string(o.texels_per_unit) +
+                    " texels per unit");
+    }
+  }
+  return pages.count();
 }
 
 }  // namespace
@@ -198,12 +306,21 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
   const std::string what = std::to_string(charts.size()) + " charts with " + std::to_string(o.padding) +
                            " texels of padding";
   if (o.texels_per_unit > 0) {
+    // The charts' own area in texels (no padding) bounds the pages from below.
+    const double least_pages = std::accumulate(area.begin(), area.end(), 0.0) * o.texels_per_unit * o.texels_per_unit /
+                               (double(o.resolution) * o.resolution);
+    if (least_pages > o.max_pages)
+      throw Error("the " + what + " need at least " + std::to_string(int(std::ceil(least_pages))) + " pages of " +
+                  std::to_string(o.resolution) + "x" + std::to_string(o.resolution) + " at " +
+                  std::to_string(o.texels_per_unit) + " texels per unit, more than --max-pages " +
+                  std::to_string(o.max_pages));
     Occupancy atlas(o.resolution);
-    const Attempt a = try_pack(items, order, o.texels_per_unit, o, atlas);
+    Attempt a = try_pack(items, order, o.texels_per_unit, o, atlas);
     result.attempts = 1;
-    if (!a.fits)
+    if (!a.fits && o.max_pages == 1)
       throw Error("a " + std::to_string(o.resolution) + "x" + std::to_string(o.resolution) + " atlas cannot hold the " +
                   what + " at " + std::to_string(o.texels_per_unit) + " texels per unit");
+    if (!a.fits) result.pages = pack_pages(items, order, o, a);
     apply(charts, a, o.texels_per_unit, o.resolution);
     result.texels_per_unit = o.texels_per_unit;
     return result;

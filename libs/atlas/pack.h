@@ -23,15 +23,22 @@ struct PackOptions {
   /// 90° steps tried in each of the two frames (1–4): 2 tries 0° and 90°; 4
   /// adds 180° and 270°, which fits ~1–3% more coverage for twice the time.
   int quarter_turns = 2;
+  /// Pages of resolution² texels at most: with texels_per_unit given and the
+  /// charts too many for one atlas, each mesh goes on the first page that
+  /// holds all its charts (largest mesh first), a new page opens when none
+  /// does, and a mesh no page holds whole is split chart by chart. Without
+  /// texels_per_unit there is one page.
+  int max_pages = 64;
 };
 
 struct PackResult {
   double texels_per_unit = 0;
   int attempts = 0;  ///< packings tried
+  int pages = 1;     ///< pages used (ChartUV::page)
 };
 
 /// Packs `charts` (chart-space UVs in metres) in place: their UVs become
-/// atlas UVs in [0, 1]. Throws lm::Error (no file name; the caller adds it)
+/// atlas UVs in [0, 1] on their page. Throws lm::Error (no file name; the caller adds it)
 /// when the charts cannot fit at the given density, or at any density.
 PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& options);
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include "atlas/stored_layout.h"
 #include "core/error.h"
@@ -86,9 +87,82 @@ TEST(Pack, LargestDensityThatFitsIsTight) {
   std::vector<ChartUV> charts = random_charts(40, 1.0);
   const PackResult r = pack_charts(charts, options(256));
   std::vector<ChartUV> again = random_charts(40, 1.0);
-  EXPECT_NO_THROW(pack_charts(again, options(256, r.texels_per_unit)));
+  PackOptions one_page = options(256, r.texels_per_unit);
+  one_page.max_pages = 1;
+  EXPECT_NO_THROW(pack_charts(again, one_page));
   again = random_charts(40, 1.0);
-  EXPECT_THROW(pack_charts(again, options(256, r.texels_per_unit * 1.1)), Error);
+  one_page.texels_per_unit *= 1.1;
+  EXPECT_THROW(pack_charts(again, one_page), Error);
+}
+
+// Charts given to meshes round robin (chart i on mesh i % meshes).
+std::vector<ChartUV> charts_of_meshes(int count, double scale, int meshes) {
+  std::vector<ChartUV> charts = random_charts(count, scale);
+  for (int i = 0; i < count; ++i) charts[std::size_t(i)].mesh = i % meshes;
+  return charts;
+}
+
+void expect_every_page_valid(const std::vector<ChartUV>& charts, const PackResult& r, int resolution) {
+  for (int page = 0; page < r.pages; ++page) {
+    const check::CheckReport report = check_charts(charts, resolution, 2 + check::kPaddingSlack, page);
+    EXPECT_TRUE(report.is_valid()) << "page " << page << ": " << report.describe();
+  }
+}
+
+// Twice the density of one full atlas needs four times its area: at least
+// four pages, every one a valid layout, every mesh on one page.
+TEST(Pack, ChartsTooManyForOneAtlasGoOnPagesMeshByMesh) {
+  std::vector<ChartUV> charts = charts_of_meshes(120, 1.0, 30);
+  const double one_atlas = pack_charts(charts, options(256)).texels_per_unit;
+  charts = charts_of_meshes(120, 1.0, 30);
+  const PackResult r = pack_charts(charts, options(256, 2 * one_atlas));
+  EXPECT_GE(r.pages, 4);
+  EXPECT_LE(r.pages, 6);
+  expect_every_page_valid(charts, r, 256);
+  std::vector<int> page_of_mesh(30, -1), charts_on_page(std::size_t(r.pages), 0);
+  for (const ChartUV& c : charts) {
+    ASSERT_GE(c.page, 0);
+    ASSERT_LT(c.page, r.pages);
+    ++charts_on_page[std::size_t(c.page)];
+    if (page_of_mesh[std::size_t(c.mesh)] < 0) page_of_mesh[std::size_t(c.mesh)] = c.page;
+    EXPECT_EQ(c.page, page_of_mesh[std::size_t(c.mesh)]) << "mesh " << c.mesh;
+    EXPECT_NEAR(std::sqrt(c.uv_area() / c.surface_area()) * 256, 2 * one_atlas, 1e-9 * one_atlas);
+  }
+  for (int page = 0; page < r.pages; ++page) EXPECT_GT(charts_on_page[std::size_t(page)], 0) << page;
+}
+
+// One mesh whose charts cover three atlases is split between pages chart by chart.
+TEST(Pack, AMeshLargerThanAPageIsSplitChartByChart) {
+  std::vector<ChartUV> charts = charts_of_meshes(90, 1.0, 1);
+  const double one_atlas = pack_charts(charts, options(256)).texels_per_unit;
+  charts = charts_of_meshes(90, 1.0, 1);
+  const PackResult r = pack_charts(charts, options(256, std::sqrt(3.0) * one_atlas));
+  EXPECT_GE(r.pages, 3);
+  expect_every_page_valid(charts, r, 256);
+}
+
+TEST(Pack, MorePagesThanAllowedIsAnErrorBeforePacking) {
+  std::vector<ChartUV> charts = random_charts(40, 1.0);
+  PackOptions o = options(64, 1e4);  // ~10^4 pages' worth of texels
+  EXPECT_THROW(pack_charts(charts, o), Error);
+  o.texels_per_unit = 2 * pack_charts(charts, options(64)).texels_per_unit;
+  o.max_pages = 2;
+  charts = random_charts(40, 1.0);
+  EXPECT_THROW(pack_charts(charts, o), Error);
+}
+
+TEST(Pack, PagesAreTheSameAtAnyThreadCount) {
+  auto pack_with = [](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    std::vector<ChartUV> charts = charts_of_meshes(120, 1.0, 30);
+    pack_charts(charts, options(256, 40));
+    return charts;
+  };
+  const std::vector<ChartUV> one = pack_with(1), two = pack_with(2);
+  for (std::size_t c = 0; c < one.size(); ++c) {
+    EXPECT_EQ(one[c].page, two[c].page);
+    EXPECT_EQ(one[c].uv, two[c].uv);
+  }
 }
 
 TEST(Pack, TooSmallAnAtlasIsAnError) {

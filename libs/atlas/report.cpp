@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -37,9 +38,10 @@ double seam_length(const std::vector<ChartUV>& charts) {
 
 }  // namespace
 
-double coverage(const std::vector<ChartUV>& charts, int resolution) {
+double coverage(const std::vector<ChartUV>& charts, int resolution, int page) {
   std::vector<char> covered(size_t(resolution) * resolution, 0);
   for (const ChartUV& c : charts) {
+    if (c.page != page) continue;
     std::vector<Eigen::Vector2d> texel(c.uv.size());
     for (size_t v = 0; v < c.uv.size(); ++v) texel[v] = c.uv[v] * resolution;
     cover_texel_centres(c.tri, texel, resolution, resolution, covered);
@@ -48,7 +50,9 @@ double coverage(const std::vector<ChartUV>& charts, int resolution) {
 }
 
 void measure_atlas(const std::vector<ChartUV>& charts, UnwrapReport& r) {
-  r.coverage = coverage(charts, r.resolution);
+  r.page_coverage.clear();
+  for (int page = 0; page < r.pages; ++page) r.page_coverage.push_back(coverage(charts, r.resolution, page));
+  r.coverage = std::accumulate(r.page_coverage.begin(), r.page_coverage.end(), 0.0) / r.pages;
   StretchSums s;
   double area = 0, mean = 0, second = 0;
   r.density_min = HUGE_VAL;
@@ -79,6 +83,7 @@ void measure_atlas(const std::vector<ChartUV>& charts, UnwrapReport& r) {
 std::string report_json(const UnwrapReport& r) {
   nlohmann::ordered_json j;
   j["atlas"] = {{"resolution", r.resolution}, {"padding", r.padding}, {"texels_per_unit", r.texels_per_unit}};
+  j["atlas"]["pages"] = r.pages;
   j["charts"] = r.charts;
   j["methods"] = {{"planar", r.methods.planar}, {"lscm", r.methods.lscm}, {"arap", r.methods.arap},
                   {"splits", r.methods.splits}};
@@ -89,6 +94,7 @@ std::string report_json(const UnwrapReport& r) {
                                   {"duplicate", t.duplicate}}},
                     {"non_manifold", t.non_manifold}};
   j["coverage"] = r.coverage;
+  if (r.pages > 1) j["page_coverage"] = r.page_coverage;
   j["stretch"] = {{"l2", r.l2_stretch}, {"linf", r.linf_stretch}};
   j["texel_density"] = {{"target", r.texels_per_unit}, {"min", r.density_min}, {"max", r.density_max},
                         {"cv", r.density_cv}};

@@ -16,11 +16,13 @@ struct UnwrapReport {
   int padding = 0;
   double texels_per_unit = 0;
   int charts = 0;
+  int pages = 1;                 ///< lightmap pages (PackOptions::max_pages)
   ParameterizeStats methods;
   int receiver_triangles = 0;
   TriangleCounts triangles;      ///< left out by kind, and layered apart (warnings)
   int pack_attempts = 0;         ///< packings tried, over every packing of the stored layout
-  double coverage = 0;           ///< fraction of atlas texels whose centre is inside a chart triangle
+  double coverage = 0;           ///< fraction of atlas texels whose centre is inside a chart triangle, every page
+  std::vector<double> page_coverage;  ///< the same per page
   double l2_stretch = 1;         ///< Sander et al. 2001, area-weighted, normalised
   double linf_stretch = 1;
   double density_min = 0;        ///< texels per metre, per triangle (area-weighted extremes)
@@ -33,8 +35,9 @@ struct UnwrapReport {
 /// Fills coverage, stretch, density and seam length from packed charts.
 void measure_atlas(const std::vector<ChartUV>& charts, UnwrapReport& report);
 
-/// Fraction of a resolution² atlas's texels whose centre lies inside a triangle.
-double coverage(const std::vector<ChartUV>& charts, int resolution);
+/// Fraction of the texels of a resolution² page whose centre lies inside a
+/// triangle of a chart on that page.
+double coverage(const std::vector<ChartUV>& charts, int resolution, int page = 0);
 
 /// The report as a JSON document.
 std::string report_json(const UnwrapReport& report);

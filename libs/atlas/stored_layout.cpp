@@ -12,7 +12,7 @@ void round_as_stored(std::vector<ChartUV>& charts) {
     for (Eigen::Vector2d& uv : c.uv) uv = stored_as_float(uv);
 }
 
-check::CheckReport check_charts(const std::vector<ChartUV>& charts, int resolution, double padding) {
+check::CheckReport check_charts(const std::vector<ChartUV>& charts, int resolution, double padding, int page) {
   std::vector<check::UvMatrix> uv(charts.size());
   std::vector<check::IndexMatrix> F(charts.size());
   std::vector<std::vector<int>> one_chart(charts.size());
@@ -24,7 +24,7 @@ check::CheckReport check_charts(const std::vector<ChartUV>& charts, int resoluti
     for (size_t t = 0; t < charts[c].tri.size(); ++t)
       F[c].row(Eigen::Index(t)) << charts[c].tri[t][0], charts[c].tri[t][1], charts[c].tri[t][2];
     one_chart[c].assign(charts[c].tri.size(), 0);
-    meshes[c] = {&uv[c], &F[c], &one_chart[c]};
+    if (charts[c].page == page) meshes[c] = {&uv[c], &F[c], &one_chart[c]};
   }
   check::CheckOptions options;
   options.width = options.height = resolution;

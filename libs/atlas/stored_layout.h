@@ -16,11 +16,11 @@ namespace lm::atlas {
 /// Rounds every atlas UV of `charts` to float32 in place.
 void round_as_stored(std::vector<ChartUV>& charts);
 
-/// The layout check of packed charts in a resolution² atlas, each chart a
-/// chart of its own (its triangles counter-clockwise), at least `padding`
-/// texels between charts. A report's mesh index is the chart's index, its
-/// triangle index one of the chart's `tri`.
-check::CheckReport check_charts(const std::vector<ChartUV>& charts, int resolution, double padding);
+/// The layout check of the packed charts on `page` of resolution² texels,
+/// each chart a chart of its own (its triangles counter-clockwise), at least
+/// `padding` texels between charts. A report's mesh index is the chart's
+/// index, its triangle index one of the chart's `tri`.
+check::CheckReport check_charts(const std::vector<ChartUV>& charts, int resolution, double padding, int page = 0);
 
 /// Per chart, the triangles a check found that the chart cannot keep:
 /// flipped or zero-area ones, and of two overlapping triangles of one chart

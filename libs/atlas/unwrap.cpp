@@ -84,11 +84,19 @@ std::vector<ChartUV> pack_as_stored(std::vector<ChartUV> charts, const PackOptio
     const PackResult p = pack_charts(packed, o);
     r.texels_per_unit = p.texels_per_unit;
     r.pack_attempts += p.attempts;
+    r.pages = p.pages;
     round_as_stored(packed);
     // The packer keeps the padding exactly (raster.h): checked without the slack the check allows.
-    const check::CheckReport check = check_charts(packed, o.resolution, o.padding + check::kPaddingSlack);
-    if (check.is_valid()) return packed;
-    const std::vector<std::vector<int>> left_out = triangles_to_leave_out(packed, check);
+    std::vector<std::vector<int>> left_out(charts.size());
+    std::string failure;
+    for (int page = 0; page < p.pages; ++page) {
+      const check::CheckReport check = check_charts(packed, o.resolution, o.padding + check::kPaddingSlack, page);
+      if (check.is_valid()) continue;
+      failure = check.describe();
+      const std::vector<std::vector<int>> on_page = triangles_to_leave_out(packed, check);
+      for (size_t i = 0; i < charts.size(); ++i) left_out[i].insert(left_out[i].end(), on_page[i].begin(), on_page[i].end());
+    }
+    if (failure.empty()) return packed;
     std::vector<ChartUV> kept;
     int removed = 0;
     for (size_t i = 0; i < charts.size(); ++i) {
@@ -99,14 +107,15 @@ std::vector<ChartUV> pack_as_stored(std::vector<ChartUV> charts, const PackOptio
       removed += int(left_out[i].size());
       for (ChartUV& piece : without_triangles(charts[i], left_out[i])) kept.push_back(std::move(piece));
     }
-    if (removed == 0) throw Error("internal error: the packed layout fails its check: " + check.describe());
+    if (removed == 0) throw Error("internal error: the packed layout fails its check: " + failure);
     r.triangles.sliver_in_uv += removed;
     charts = std::move(kept);
   }
 }
 
 // Splits the vertices of a mesh at seams: vertex v in chart c becomes its
-// own vertex (v, c), every attribute copied, with the chart's atlas UV.
+// own vertex (v, c), every attribute copied, with the chart's atlas UV. The
+// charts are on one page, the mesh's.
 // Faces in no chart (left out: triangle_kinds.h, or too thin for float32
 // UVs) are not written: they cover no surface of their own, and degenerate
 // UVs would fail the layout check.
@@ -143,9 +152,36 @@ scene::Mesh split_at_seams(const scene::Mesh& mesh, const std::vector<const Char
   }
   F.conservativeResize(rows, 3);
   scene::Mesh out = scene::with_vertices_from(mesh, source, F);
+  if (!charts.empty()) out.lightmap_page = charts.front()->page;
   out.UV1.resize(Eigen::Index(uv.size()), 2);
   for (size_t v = 0; v < uv.size(); ++v) out.UV1.row(Eigen::Index(v)) = uv[v].transpose();
   return out;
+}
+
+// The meshes with their lightmap UVs: a receiver split at its seams, one
+// mesh per page its charts are on (the first in its place, the others
+// appended: a primitive is drawn with one lightmap), emitters without
+// TEXCOORD_1.
+std::vector<scene::Mesh> meshes_with_lightmap_uvs(const scene::Scene& scene, const std::vector<ChartUV>& charts) {
+  std::vector<std::map<int, std::vector<const ChartUV*>>> by_mesh_page(scene.meshes.size());
+  for (const ChartUV& c : charts) by_mesh_page[c.mesh][c.page].push_back(&c);
+  std::vector<std::vector<scene::Mesh>> pieces(scene.meshes.size());
+  tbb::parallel_for(size_t(0), scene.meshes.size(), [&](size_t m) {
+    const scene::Mesh& mesh = scene.meshes[m];
+    // A receiver every triangle of which was left out keeps none: degenerate UVs are never written.
+    if (scene.is_receiver(mesh) && mesh.triangle_count() > 0 && by_mesh_page[m].empty())
+      pieces[m].push_back(split_at_seams(mesh, {}));
+    for (const auto& [page, on_page] : by_mesh_page[m]) pieces[m].push_back(split_at_seams(mesh, on_page));
+    if (!scene.is_receiver(mesh) || mesh.triangle_count() == 0) {
+      pieces[m].push_back(mesh);
+      if (!scene.is_receiver(mesh)) pieces[m].back().UV1.resize(0, 2);
+    }
+  });
+  std::vector<scene::Mesh> meshes;
+  for (auto& p : pieces) meshes.push_back(std::move(p.front()));
+  for (auto& p : pieces)
+    for (std::size_t k = 1; k < p.size(); ++k) meshes.push_back(std::move(p[k]));
+  return meshes;
 }
 
 }  // namespace
@@ -167,19 +203,11 @@ UnwrapResult unwrap(const scene::Scene& scene, const UnwrapOptions& o) {
   r.seconds_pack = seconds_since(pack_start);
 
   result.scene = scene;
-  std::vector<std::vector<const ChartUV*>> by_mesh(scene.meshes.size());
-  for (const ChartUV& c : result.charts) by_mesh[c.mesh].push_back(&c);
-  tbb::parallel_for(size_t(0), scene.meshes.size(), [&](size_t m) {
-    scene::Mesh& mesh = result.scene.meshes[m];
-    // A receiver every triangle of which was left out keeps none: degenerate UVs are never written.
-    if (scene.is_receiver(mesh) && mesh.triangle_count() > 0)
-      mesh = split_at_seams(scene.meshes[m], by_mesh[m]);
-    else if (!scene.is_receiver(mesh))
-      mesh.UV1.resize(0, 2);
-  });
+  result.scene.meshes = meshes_with_lightmap_uvs(scene, result.charts);
   result.scene.atlas.resolution = o.pack.resolution;
   result.scene.atlas.padding = o.pack.padding;
   result.scene.atlas.texels_per_unit = r.texels_per_unit;
+  result.scene.atlas.pages = r.pages;
   r.seconds_total = seconds_since(start);
   measure_atlas(result.charts, r);
   return result;

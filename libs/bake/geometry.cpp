@@ -40,11 +40,12 @@ Geometry flatten_scene(const lm::scene::Scene& scene, const std::string& path, l
   static_cast<lm::trace::WorldTriangles&>(g) = lm::trace::world_triangles(scene);
   g.albedo = lm::material::SurfaceAlbedo(scene, textures);
   for (int t = 0; t < g.triangle_count(); ++t) {
-    const lm::scene::Material& material = scene.material_of(scene.meshes[std::size_t(g.mesh[std::size_t(t)])]);
-    const bool receiver = !material.is_emitter();
-    g.emission.push_back(receiver ? Vector3d::Zero() : material.emission);
+    const lm::scene::Mesh& mesh = scene.meshes[std::size_t(g.mesh[std::size_t(t)])];
+    const lm::scene::Material& material = scene.material_of(mesh);
+    g.emission.push_back(material.is_emitter() ? material.emission : Vector3d::Zero());
     g.double_sided.push_back(material.double_sided);
-    g.receiver.push_back(receiver && g.area[std::size_t(t)] > 0);
+    // Receivers on other pages of the atlas shade and occlude but get no texels here.
+    g.receiver.push_back(scene.is_in_lightmap(mesh) && g.area[std::size_t(t)] > 0);
   }
   for (std::size_t v = 0; v < g.P.size(); ++v) {
     g.lower = v == 0 ? g.P[v] : g.lower.cwiseMin(g.P[v]);

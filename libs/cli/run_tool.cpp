@@ -83,6 +83,13 @@ int run_tool(CLI::App& app, int argc, char** argv, const std::function<void()>& 
   return 1;
 }
 
+CLI::Option* add_page_option(CLI::App& app, int& page) {
+  return app.add_option("--page", page, "Lightmap page of the atlas to work on (unwrap packs several when its charts at "
+                                        "--texels-per-unit need them)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
+
 const CommonOptions& common_options() { return g_options; }
 
 std::map<std::string, std::string> provenance(const std::string& tool, const std::vector<std::string>& inputs) {

@@ -24,6 +24,10 @@ struct CommonOptions {
 /// on stderr), 2 a command-line mistake.
 int run_tool(CLI::App& app, int argc, char** argv, const std::function<void()>& job);
 
+/// --page N: the page of a multi-page lightmap atlas the tool works on
+/// (unwrap --max-pages; scene::select_page checks it against the scene).
+CLI::Option* add_page_option(CLI::App& app, int& page);
+
 /// The options parsed by run_tool (valid inside `job`).
 const CommonOptions& common_options();
 

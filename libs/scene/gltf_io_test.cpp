@@ -293,6 +293,40 @@ TEST_F(GltfIo, LightmapUvsPerInstanceSplitTheSharedMeshAndSurvive) {
   EXPECT_EQ(again.atlas.texels_per_unit, 40.5);
 }
 
+// Pages: every primitive's extras.lightmap_page beside its own extras, the
+// count in asset.extras.lightmap; none of it on a one-page atlas.
+TEST_F(GltfIo, LightmapPagesAreRecordedPerPrimitiveAndReadBack) {
+  Builder b = rich_scene();
+  write_text(dir / "in.gltf", b.text());
+  Scene scene = read_scene(file("in.gltf"));
+  for (size_t i = 0; i < scene.meshes.size(); ++i) {
+    scene.meshes[i].UV1 = MatrixX2d::Constant(scene.meshes[i].vertex_count(), 2, 0.5);
+    scene.meshes[i].lightmap_page = int(i % 2);
+  }
+  scene.atlas.resolution = 64;
+  scene.atlas.pages = 2;
+  write_scene(file("out.gltf"), scene);
+  const Json after = read_json(file("out.gltf"));
+  EXPECT_EQ(after["asset"]["extras"]["lightmap"]["pages"], 2);
+  EXPECT_EQ(after["meshes"][0]["extras"], (Json{{"tag", 7}}));  // the mesh's own extras untouched
+  Scene again = read_scene(file("out.gltf"));
+  ASSERT_EQ(again.meshes.size(), scene.meshes.size());
+  EXPECT_EQ(again.atlas.pages, 2);
+  for (size_t i = 0; i < again.meshes.size(); ++i) EXPECT_EQ(again.meshes[i].lightmap_page, int(i % 2)) << i;
+  select_page(again, 1, file("out.gltf"));
+  for (size_t i = 0; i < again.meshes.size(); ++i)
+    EXPECT_EQ(again.is_in_lightmap(again.meshes[i]), again.is_receiver(again.meshes[i]) && i % 2 == 1) << i;
+
+  for (Mesh& mesh : again.meshes) mesh.lightmap_page = 0;
+  again.atlas.pages = 1;
+  write_scene(file("one.gltf"), again);
+  const Json one = read_json(file("one.gltf"));
+  EXPECT_FALSE(one["asset"]["extras"]["lightmap"].contains("pages"));
+  for (const Json& mesh : one["meshes"])
+    for (const Json& primitive : mesh["primitives"])
+      EXPECT_FALSE(primitive.value("extras", Json::object()).contains("lightmap_page")) << primitive.dump();
+}
+
 TEST_F(GltfIo, ChangedVertexCountRewritesAccessorsAndDropsOldOnes) {
   Builder b = rich_scene();
   write_text(dir / "in.gltf", b.text());
@@ -439,6 +473,21 @@ TEST_F(GltfIo, BadInputsThrowNamingTheFile) {
   empty.j["scenes"] = Json::array({Json{{"nodes", {0}}}});
   write_text(dir / "empty.gltf", empty.text());
   expect_error_naming(file("empty.gltf"), "empty scene");
+}
+
+TEST_F(GltfIo, ImpossiblePagesAreErrorsNamingTheFile) {
+  Builder beyond = rich_scene();
+  beyond.j["meshes"][1]["primitives"][0]["extras"] = Json{{"lightmap_page", 3}};
+  write_text(dir / "beyond.gltf", beyond.text());
+  expect_error_naming(file("beyond.gltf"), "is on lightmap page 3 but the atlas has 1 page");
+  Builder negative = rich_scene();
+  negative.j["meshes"][1]["primitives"][0]["extras"] = Json{{"lightmap_page", -1}};
+  write_text(dir / "negative.gltf", negative.text());
+  expect_error_naming(file("negative.gltf"), "extras.lightmap_page -1 is not a page number");
+  Builder count = rich_scene();
+  count.j["asset"]["extras"]["lightmap"] = Json{{"resolution", 64}, {"pages", "two"}};
+  write_text(dir / "count.gltf", count.text());
+  expect_error_naming(file("count.gltf"), "asset.extras.lightmap.pages \"two\" is not a page count");
 }
 
 TEST_F(GltfIo, HostileReferencesAndSizesAreRefusedOrIgnored) {

@@ -25,7 +25,7 @@ bool same(const A& a, const B& b) {
 }
 
 bool same_data(const Mesh& a, const Mesh& b) {
-  if (a.material != b.material || !same(a.V, b.V) || !same(a.N, b.N) || !same(a.UV0, b.UV0) || !same(a.UV1, b.UV1) ||
+  if (a.material != b.material || a.lightmap_page != b.lightmap_page || !same(a.V, b.V) || !same(a.N, b.N) || !same(a.UV0, b.UV0) || !same(a.UV1, b.UV1) ||
       !same(a.F, b.F) || a.other_attributes.size() != b.other_attributes.size())
     return false;
   for (const auto& [name, values] : a.other_attributes) {
@@ -160,12 +160,24 @@ struct MeshWriter {
     return ref < j["accessors"].size() ? j["accessors"][ref].value("componentType", 0) : 0;
   }
 
+  // extras.lightmap_page on every primitive of an atlas with several pages, none on one page.
+  void write_lightmap_page(Json& primitive, const Mesh& mesh) const {
+    if (scene.atlas.pages > 1 && mesh.has_lightmap_uvs()) {
+      if (!primitive["extras"].is_object()) primitive["extras"] = Json::object();
+      primitive["extras"]["lightmap_page"] = mesh.lightmap_page;
+    } else if (primitive.contains("extras") && primitive["extras"].is_object() && primitive["extras"].contains("lightmap_page")) {
+      primitive["extras"].erase("lightmap_page");
+      if (primitive["extras"].empty()) primitive.erase("extras");
+    }
+  }
+
   Json rewritten_primitive(const Json& original, const Mesh& mesh) const {
     Json p = original;
     p["attributes"] = Json::object();
     p.erase("indices");
     if (mesh.material >= 0) p["material"] = mesh.material;
     else p.erase("material");
+    write_lightmap_page(p, mesh);
     // Morph targets stay only while the vertices they displace are still the same ones.
     if (p.contains("targets")) {
       const Json formats = original_formats(original);

@@ -270,6 +270,18 @@ struct Reader {
     return "mesh " + std::to_string(index);
   }
 
+  // The primitive's extras.lightmap_page (written by unwrap when the atlas has several pages), else 0.
+  int lightmap_page(int mesh_index, int primitive_index, const std::string& label) const {
+    const Json& primitive = doc.json["meshes"][static_cast<size_t>(mesh_index)]["primitives"][static_cast<size_t>(primitive_index)];
+    const Json extras = primitive.value("extras", Json::object());
+    if (!extras.is_object() || !extras.contains("lightmap_page")) return 0;
+    const Json& page = extras["lightmap_page"];
+    if (!page.is_number_integer() || page.get<long long>() < 0 || page.get<long long>() > kMaxLightmapPages)
+      fail(label + " primitive " + std::to_string(primitive_index) + ": extras.lightmap_page " + page.dump() +
+           " is not a page number");
+    return page.get<int>();
+  }
+
   void read_primitive(int node_index, int mesh_index, int primitive_index, const Eigen::Affine3d& to_world) {
     const tinygltf::Node& node = model.nodes[static_cast<size_t>(node_index)];
     const tinygltf::Mesh& gmesh = model.meshes[static_cast<size_t>(mesh_index)];
@@ -292,6 +304,7 @@ struct Reader {
     mesh.gltf_node = node_index;
     mesh.gltf_mesh = mesh_index;
     mesh.gltf_primitive = primitive_index;
+    mesh.lightmap_page = lightmap_page(mesh_index, primitive_index, label);
     for (const auto& attribute : p.attributes) {
       // A named copy: C++17 lambdas cannot capture structured bindings.
       const std::string& name = attribute.first;
@@ -463,6 +476,17 @@ struct Reader {
     scene.atlas.texels_per_unit = lightmap.value("texels_per_unit", 0.0);
     scene.atlas.lightmap = lightmap.value("image", std::string());
     scene.atlas.preview = lightmap.value("preview", std::string());
+    const Json pages = lightmap.value("pages", Json(1));
+    if (!pages.is_number_integer() || pages.get<long long>() < 1 || pages.get<long long>() > kMaxLightmapPages)
+      fail("asset.extras.lightmap.pages " + pages.dump() + " is not a page count");
+    scene.atlas.pages = pages.get<int>();
+  }
+
+  void check_pages() const {
+    for (const Mesh& mesh : scene.meshes)
+      if (mesh.lightmap_page >= scene.atlas.pages)
+        fail(mesh.name + " is on lightmap page " + std::to_string(mesh.lightmap_page) + " but the atlas has " +
+             std::to_string(scene.atlas.pages) + (scene.atlas.pages == 1 ? " page" : " pages"));
   }
 };
 
@@ -519,6 +543,7 @@ Scene read_gltf(const std::string& path, const std::string& bytes) {
     reader.read_materials();
     for (const int root : reader.root_nodes()) reader.visit(root, Eigen::Affine3d::Identity(), 0);
     reader.read_atlas();
+    reader.check_pages();
   } catch (const nlohmann::json::exception& e) {
     // A property of the wrong JSON type (say, a light's intensity given as a string).
     throw Error(path, std::string("malformed glTF: ") + e.what());

@@ -113,6 +113,7 @@ void write_atlas(Json& j, const Scene& scene) {
   j["asset"]["extras"]["lightmap"] = Json{{"resolution", scene.atlas.resolution},
                                           {"padding", scene.atlas.padding},
                                           {"texels_per_unit", scene.atlas.texels_per_unit}};
+  if (scene.atlas.pages > 1) j["asset"]["extras"]["lightmap"]["pages"] = scene.atlas.pages;
   if (!scene.atlas.lightmap.empty()) j["asset"]["extras"]["lightmap"]["image"] = scene.atlas.lightmap;
   if (!scene.atlas.preview.empty()) j["asset"]["extras"]["lightmap"]["preview"] = scene.atlas.preview;
 }

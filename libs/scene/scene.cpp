@@ -1,5 +1,7 @@
 #include "scene/scene.h"
 
+#include "core/error.h"
+
 namespace lm::scene {
 namespace {
 
@@ -29,6 +31,13 @@ MatrixX3d normals_from_faces(const MatrixX3d& V, const MatrixX3i& F, bool flip) 
 const Material& Scene::material_of(const Mesh& mesh) const {
   if (mesh.material < 0 || mesh.material >= static_cast<int>(materials.size())) return default_material();
   return materials[static_cast<size_t>(mesh.material)];
+}
+
+void select_page(Scene& scene, int page, const std::string& path) {
+  if (page < 0 || page >= scene.atlas.pages)
+    throw Error(path, "no lightmap page " + std::to_string(page) + " (the atlas has " + std::to_string(scene.atlas.pages) +
+                          (scene.atlas.pages == 1 ? " page)" : " pages)"));
+  scene.page = page;
 }
 
 const Eigen::MatrixXd* vertex_colors(const Mesh& mesh) {

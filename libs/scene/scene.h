@@ -95,6 +95,9 @@ struct Mesh {
   std::map<std::string, Eigen::MatrixXd> other_attributes;
   MatrixX3i F;  ///< #F×3 vertex indices, counter-clockwise = front
   int material = -1;  ///< index into Scene::materials, -1 = default white
+  /// The lightmap page its TEXCOORD_1 lays it out on (glTF: the primitive's
+  /// extras.lightmap_page); 0 when the atlas has one page.
+  int lightmap_page = 0;
   Eigen::Affine3d to_world = Eigen::Affine3d::Identity();
 
   // Where the primitive came from, for writing it back (-1 when not glTF).
@@ -107,11 +110,17 @@ struct Mesh {
   bool has_lightmap_uvs() const { return UV1.rows() == V.rows() && V.rows() > 0; }
 };
 
+/// The most lightmap pages an atlas may have (a bound on what files may claim).
+constexpr int kMaxLightmapPages = 4096;
+
 /// Atlas settings recorded by `unwrap` (glTF: asset.extras.lightmap).
 struct AtlasInfo {
   int resolution = 0;          ///< texels per side of the square atlas; 0 = unknown
   int padding = 0;             ///< gutter texels between charts
   double texels_per_unit = 0;  ///< texels per metre at the standard layout
+  /// Lightmap pages, each resolution² texels: unwrap opens another when the
+  /// charts at texels_per_unit do not fit one (docs/unwrap.md "Pages").
+  int pages = 1;
   std::string lightmap;        ///< URI of the baked lightmap (EXR) relative to the glTF; empty = none
   std::string preview;         ///< URI of its 8-bit preview (PNG); empty = none
 };
@@ -151,6 +160,9 @@ struct Scene {
   std::vector<EncodedImage> images;  ///< glTF images, by index
   std::vector<Camera> cameras;       ///< perspective camera nodes, in scene order (depth first)
   AtlasInfo atlas;
+  /// The lightmap page the tools work on (their --page, select_page()): only
+  /// its meshes are in the lightmap; the others still occlude and reflect.
+  int page = 0;
   /// Written by compose --scene-out; never read back (the glTF keeps it as JSON).
   std::optional<EngineLightmap> engine_lightmap;
   std::shared_ptr<const GltfDocument> gltf;  ///< null for non-glTF sources
@@ -162,10 +174,16 @@ struct Scene {
   const Material& material_of(const Mesh& mesh) const;
   /// Receivers get lightmap texels; emitters are lights, not receivers.
   bool is_receiver(const Mesh& mesh) const { return !material_of(mesh).is_emitter(); }
-  /// A receiver with lightmap UVs: what the atlas lays out (an emitter's
-  /// TEXCOORD_1, if the file has one, is no part of it).
-  bool is_in_lightmap(const Mesh& mesh) const { return is_receiver(mesh) && mesh.has_lightmap_uvs(); }
+  /// A receiver with lightmap UVs on the page worked on: what that page's
+  /// atlas lays out (an emitter's TEXCOORD_1, if the file has one, is no part of it).
+  bool is_in_lightmap(const Mesh& mesh) const {
+    return is_receiver(mesh) && mesh.has_lightmap_uvs() && mesh.lightmap_page == page;
+  }
 };
+
+/// Makes `page` the page `scene`'s tools work on. Throws lm::Error naming
+/// `path` when the atlas has no such page.
+void select_page(Scene& scene, int page, const std::string& path);
 
 /// Bytes a vertex of `mesh` takes as glTF stores it: every attribute it
 /// carries as float32 (POSITION and NORMAL 12, TEXCOORD_n 8, the others

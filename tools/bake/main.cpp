@@ -28,6 +28,7 @@ namespace {
 struct Args {
   std::string input, output, effect = "direct", warp;
   lm::bake::BakeOptions bake;
+  int page = 0;
   int margin = 0;  ///< gutter texels to fill after the bake (0: the gutter stays 0, compose fills it)
   bool no_early_exit = false;
 };
@@ -47,6 +48,7 @@ lm::exr::Attributes attributes(const Args& args, const lm::bake::BakeOptions& o,
   auto put = [&a](const std::string& key, auto value) { a["bake:" + key] = std::to_string(value); };
   a["bake:effect"] = effect_name(o.effect);
   a["bake:units"] = o.effect == lm::bake::Effect::Ao ? "unoccluded fraction" : "lux";
+  put("page", args.page);
   put("resolution", o.resolution);
   put("samples", o.samples);
   put("supersample", o.supersample);
@@ -87,7 +89,8 @@ void run_bake(Args& args) {
                    : args.effect == "indirect" ? lm::bake::Effect::Indirect
                                                 : lm::bake::Effect::Direct;
   if (args.no_early_exit) options.early_exit_samples = 0;
-  const lm::scene::Scene scene = lm::scene::read_scene(args.input);
+  lm::scene::Scene scene = lm::scene::read_scene(args.input);
+  lm::scene::select_page(scene, args.page, args.input);
   if (options.resolution == 0) options.resolution = scene.atlas.resolution;
   if (options.resolution == 0) {
     throw lm::Error(args.input, "no --resolution given and the scene records no atlas resolution (run unwrap)");
@@ -131,6 +134,7 @@ int main(int argc, char** argv) {
   app.add_option("--warp", args.warp,
                  "Warp map (EXR, from relax): bake the lightmap as a shader reads it through the warp, the atlas UVs "
                  "unchanged");
+  lm::cli::add_page_option(app, args.page);
   app.add_option("--resolution", args.bake.resolution,
                  "Texels per side, 1 to 8192 (default: the atlas resolution recorded by unwrap)");
   app.add_option("--effect", args.effect, "What to bake")

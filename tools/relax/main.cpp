@@ -25,6 +25,7 @@ namespace {
 
 struct Args {
   std::string input, output, frames, atlas, previous;
+  int page = 0;
   lm::relax::RelaxOptions relax;
 };
 
@@ -36,6 +37,7 @@ void add_options(CLI::App& app, Args& a) {
                  "The atlas (unwrap's glTF) whose charts the warp must keep the padding apart as a shader sees them "
                  "through the warp map; where the springs' equilibrium would not, the warp is damped toward the layout "
                  "the pass was given");
+  lm::cli::add_page_option(app, a.page)->needs(app.get_option("--atlas"));
   app.add_option("--previous", a.previous,
                  "The warp map the gradient's lightmap was baked through (a later pass, with --atlas): the result "
                  "is composed after it, one map from the atlas");
@@ -120,7 +122,11 @@ void run_relax(Args& a) {
   if (!a.previous.empty() && a.atlas.empty()) throw lm::Error(a.previous, "--previous needs --atlas");
   const lm::exr::ExrFile in = lm::exr::read_exr(a.input);
   const lm::relax::Gradient gradient = lm::relax::gradient_from_image(in.image, a.input);
-  const lm::scene::Scene scene = a.atlas.empty() ? lm::scene::Scene{} : lm::scene::read_scene(a.atlas);
+  lm::scene::Scene scene;
+  if (!a.atlas.empty()) {
+    scene = lm::scene::read_scene(a.atlas);
+    lm::scene::select_page(scene, a.page, a.atlas);
+  }
   const std::optional<lm::warp::WarpGrid> previous =
       lm::warp::read_optional_warp(a.previous, gradient.width, gradient.height);
   const std::optional<lm::relax::AtlasLayout> atlas = atlas_layout(a, scene, previous, gradient);

@@ -21,12 +21,16 @@ struct Args {
 void add_options(CLI::App& app, Args& a) {
   app.add_option("scene", a.input, "Input scene (.gltf, .glb, .obj, .ply, .off, .stl)")->required();
   app.add_option("-o,--output", a.output, "Output scene (.gltf or .glb; '-' = .glb to stdout)")->required();
-  app.add_option("--resolution", a.unwrap.pack.resolution, "Atlas texels per side")
+  app.add_option("--resolution", a.unwrap.pack.resolution, "Atlas (every page's) texels per side")
       ->check(CLI::Range(1, 32768))
       ->capture_default_str();
   app.add_option("--texels-per-unit", a.unwrap.pack.texels_per_unit,
-                 "Texels per metre (0 = the largest density that fits the atlas)")
+                 "Texels per metre (0 = the largest density that fits one page); where the charts do not fit one "
+                 "page, more pages")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-pages", a.unwrap.pack.max_pages, "Most lightmap pages at --texels-per-unit")
+      ->check(CLI::Range(1, lm::scene::kMaxLightmapPages))
       ->capture_default_str();
   app.add_option("--padding", a.unwrap.pack.padding, "Empty texels between charts")
       ->check(CLI::Range(0, 64))
@@ -77,6 +81,10 @@ void run_unwrap(const Args& a) {
     throw lm::Error(a.input, e.what());
   }
   warn_about(result.report);
+  if (result.report.pages > 1)
+    lm::cli::warn(a.input + ": " + std::to_string(result.report.pages) + " lightmap pages of " +
+                  std::to_string(a.unwrap.pack.resolution) + "² at " + std::to_string(result.report.texels_per_unit) +
+                  " texels per unit (every later stage takes --page)");
   lm::scene::write_scene(a.output, result.scene);
   if (!a.report.empty()) lm::write_file_bytes(a.report, lm::atlas::report_json(result.report));
 }

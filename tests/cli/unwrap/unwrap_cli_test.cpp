@@ -14,6 +14,7 @@
 
 #include "../tool_runner.h"
 #include "check/scene_layout.h"
+#include "core/error.h"
 #include "scene/gltf_buffer.h"
 #include "scene/scene_io.h"
 
@@ -118,6 +119,38 @@ INSTANTIATE_TEST_SUITE_P(UnwrapCli, RealScene,
                            return std::string(std::get<0>(test.param)) + "_" + std::to_string(std::get<1>(test.param));
                          });
 
+// room.glb at 30 texels per metre needs about three 512² atlases: unwrap
+// writes pages, every one a valid layout, every receiver triangle on one
+// of them, and the glTF records each primitive's page.
+TEST(UnwrapCli, ASceneLargerThanOneAtlasGetsPagesEachAValidLayout) {
+  const fs::path dir = lm::test::scratch_dir();
+  const fs::path scene = fs::path(LM_SOURCE_DIR) / "scenes" / "real" / "room.glb";
+  const fs::path out = dir / "out.gltf", report = dir / "report.json";
+  const auto r = run("unwrap", scene.string() + " -o " + out.string() +
+                                   " --resolution 512 --texels-per-unit 30 --report " + report.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("lightmap pages of 512"), std::string::npos) << r.err;
+  lm::scene::Scene written = lm::scene::read_scene(out.string());
+  const auto json = nlohmann::json::parse(lm::test::slurp(report));
+  ASSERT_GE(written.atlas.pages, 3);
+  EXPECT_EQ(json["atlas"]["pages"].get<int>(), written.atlas.pages);
+  EXPECT_DOUBLE_EQ(written.atlas.texels_per_unit, 30);
+  long long on_pages = 0;
+  for (int page = 0; page < written.atlas.pages; ++page) {
+    lm::scene::select_page(written, page, out.string());
+    long long on_page = 0;
+    for (const auto& mesh : written.meshes)
+      if (written.is_in_lightmap(mesh)) on_page += mesh.triangle_count();
+    EXPECT_GT(on_page, 0) << "page " << page;
+    on_pages += on_page;
+    const lm::check::CheckReport check =
+        lm::check::check_layout(lm::check::lightmap_layout(written), lm::check::atlas_check_options(written.atlas));
+    EXPECT_TRUE(check.is_valid()) << "page " << page << ": " << check.describe();
+  }
+  EXPECT_EQ(json["triangles"]["charted"].get<long long>(), on_pages);
+  EXPECT_THROW(lm::scene::select_page(written, written.atlas.pages, out.string()), lm::Error);
+}
+
 TEST(UnwrapCli, HelpListsEveryOption) {
   const auto r = run("unwrap", "--help");
   EXPECT_EQ(r.exit_code, 0);
@@ -202,7 +235,9 @@ TEST(UnwrapCli, ResolutionTooSmallForTheCharts) {
   const fs::path in = write(dir / "cube.obj", cube_obj());
   expect_failure_without_output(in.string() + " -o " + (dir / "out.gltf").string() + " --resolution 4", in,
                                 dir / "out.gltf");
-  expect_failure_without_output(in.string() + " -o " + (dir / "out.gltf").string() + " --texels-per-unit 1000", in,
+  expect_failure_without_output(in.string() + " -o " + (dir / "out.gltf").string() + " --texels-per-unit 1000 --max-pages 1",
+                                in, dir / "out.gltf");
+  expect_failure_without_output(in.string() + " -o " + (dir / "out.gltf").string() + " --texels-per-unit 1e6", in,
                                 dir / "out.gltf");
 }
 
