@@ -61,6 +61,7 @@ Mesh with_same_origin(const Mesh& source) {
   Mesh out;
   out.name = source.name;
   out.material = source.material;
+  out.lightmap_page = source.lightmap_page;
   out.to_world = source.to_world;
   out.gltf_node = source.gltf_node;
   out.gltf_mesh = source.gltf_mesh;

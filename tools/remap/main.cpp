@@ -19,6 +19,7 @@ namespace {
 
 struct Args {
   std::string mesh, warp, output, report;
+  int page = 0;
   bool no_refine = false;
   std::optional<std::size_t> max_added_bytes;  ///< unset: lm::remap::default_added_bytes
   lm::remap::RemapOptions remap;
@@ -28,6 +29,7 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("mesh", a.mesh, "Scene with lightmap UVs (TEXCOORD_1), as written by unwrap")->required();
   app.add_option("warp", a.warp, "Warp EXR from relax ((W+1)x(H+1) nodes, channels u, v)")->required();
   app.add_option("-o,--output", a.output, "Output scene with the remapped lightmap UVs")->required();
+  lm::cli::add_page_option(app, a.page);
   app.add_flag("--no-refine", a.no_refine,
                "Keep the triangles as they are; only damp the warp locally where the layout would not validate "
                "(by default the mesh is refined where the warp bends it, and damped only where splitting cannot help)");
@@ -42,11 +44,13 @@ void add_options(CLI::App& app, Args& a) {
 }
 
 void run_remap(Args& a) {
-  const lm::scene::Scene scene = lm::scene::read_scene(a.mesh);
+  lm::scene::Scene scene = lm::scene::read_scene(a.mesh);
   bool has_uvs = false;
   for (const auto& m : scene.meshes) has_uvs |= m.has_lightmap_uvs();
   if (!has_uvs)
     throw lm::Error(a.mesh, "no mesh has lightmap UVs (" + lm::scene::lightmap_uv_name(scene) + "): run unwrap first");
+  // Only the page's meshes move; the others are written back as they are.
+  lm::scene::select_page(scene, a.page, a.mesh);
   const int resolution = scene.atlas.resolution;
   if (resolution <= 0) lm::cli::warn(a.mesh + ": no atlas resolution recorded; taking the warp's, no gutter check");
   const lm::warp::WarpGrid warp = lm::warp::read_warp(a.warp, resolution, resolution);

@@ -110,6 +110,35 @@ TEST(RemapCli, CurvedWarpIsRefinedAndTheOutputValidates) {
   for (Eigen::Index v = 0; v < m.V.rows(); ++v) EXPECT_NEAR(n.dot(m.V.row(v) - m.V.row(0)), 0.0, 1e-5);
 }
 
+// Two pages with the same chart in the same place: remap --page 1 follows
+// the warp on page 1 only; page 0's mesh is written back as it was.
+TEST(RemapCli, PageMovesOnlyThatPagesMeshes) {
+  lm::scene::Scene scene = test_scene();
+  scene.meshes.resize(1);
+  scene.meshes.push_back(scene.meshes[0]);
+  scene.meshes[1].name = "a on page 1";
+  scene.meshes[1].lightmap_page = 1;
+  scene.atlas.pages = 2;
+  const Files f = write_inputs(scene, lm::remap::testing::twist_warp(128, 2 * M_PI, 0.28));
+  const auto r = run("remap", args(f, "--page 1"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const lm::scene::Scene in = lm::scene::read_scene(f.scene.string());
+  lm::scene::Scene out = lm::scene::read_scene(f.out.string());
+  ASSERT_EQ(out.meshes.size(), 2u);
+  EXPECT_EQ(out.atlas.pages, 2);
+  EXPECT_EQ(out.meshes[0].lightmap_page, 0);
+  EXPECT_EQ(out.meshes[1].lightmap_page, 1);
+  EXPECT_EQ(out.meshes[0].UV1, in.meshes[0].UV1);
+  EXPECT_EQ(out.meshes[0].F, in.meshes[0].F);
+  EXPECT_GT(out.meshes[1].F.rows(), in.meshes[1].F.rows());
+  lm::scene::Scene page1 = out;
+  page1.meshes.erase(page1.meshes.begin());
+  const lm::check::CheckReport check = check_scene(page1);
+  EXPECT_TRUE(check.is_valid()) << check.describe();
+  fs::remove(f.out), fs::remove(f.report);
+  expect_failure_without_output(run("remap", args(f, "--page 2")), f, f.scene.string() + ": no lightmap page 2");
+}
+
 TEST(RemapCli, NoRefineKeepsTheTrianglesAndValidates) {
   const Files f = write_inputs(test_scene(), lm::remap::testing::twist_warp(128, 2 * M_PI, 0.28));
   const auto r = run("remap", args(f, "--no-refine"));
