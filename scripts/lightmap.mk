@@ -79,27 +79,50 @@ compose_options := $(call options,compose,$(EFFECTS) $(COMPOSE_OPTS))
 CAMERA ?=
 pictures_options := $(call options,pictures,$(CAMERA))
 
+# Pages: with UNWRAP_OPTS=--texels-per-unit T the atlas may hold several
+# (docs/unwrap.md "Pages"). Page 0's files are in OUT, page p's in
+# OUT/page<p> under the same names; every stage but unwrap and compose runs
+# once per page, the pages in parallel under -j. pages.mk, written from
+# unwrap's report, sets PAGES: make builds it (so the atlas) first and reads
+# this file again.
+PAGES := 1
+include $(OUT)/pages.mk
+pages := $(shell seq 0 $$(($(PAGES) - 1)))
+page_dir = $(if $(filter 0,$(1)),$(OUT),$(OUT)/page$(1))
+page_tag = $(if $(filter 0,$(1)),,-page$(1))
+# $(call each_page,OPTION,NAME): OPTION page_dir/NAME for every page, in page order.
+each_page = $(foreach p,$(pages),$(1) $(call page_dir,$(p))/$(2))
+in_pages = $(foreach p,$(pages),$(call page_dir,$(p))/$(1))
+
 # Stable names of pass k: pass 1 is gradient.exr, warp.exr, pass1.exr (and
 # adaptive.gltf for the mesh layout); later passes number their files
 # (gradient2.exr, ...). Not named `suffix`: $(call) of a built-in's name runs
 # the built-in.
 pass_suffix = $(if $(filter 1,$(1)),,$(1))
 previous = $(shell echo $$(($(1)-1)))
-warp_of = $(OUT)/warp$(call pass_suffix,$(1)).exr
+warp_name = warp$(call pass_suffix,$(1)).exr
+# $(call warp_of,PASS,PAGE)
+warp_of = $(call page_dir,$(2))/$(call warp_name,$(1))
 passes := $(shell seq 1 $(PASSES))
-final_direct := $(OUT)/pass$(PASSES).exr
+last_page := $(lastword $(pages))
 ifeq ($(LAYOUT),warp)
-# The mesh of every pass is the atlas; pass k's lightmap is baked through warp k.
+# The mesh of every pass is the atlas; pass k's lightmap of page p is baked through warp k of page p.
 layout = $(OUT)/atlas.gltf
-warp_flag = $(if $(filter 0,$(1)),,--warp $(call warp_of,$(1)))
-final_warp := $(call warp_of,$(PASSES))
+warp_flag = $(if $(filter 0,$(1)),,--warp $(call warp_of,$(1),$(2)))
+final_warps := $(call in_pages,$(call warp_name,$(PASSES)))
+final_warp_flags := $(call each_page,--warp,$(call warp_name,$(PASSES)))
 else
+# Pass k's mesh: remap moves page 0's TEXCOORD_1 through its warp, then
+# page 1's, ...; the last page's output is adaptive<k>.gltf.
 layout = $(if $(filter 0,$(1)),$(OUT)/atlas.gltf,$(OUT)/adaptive$(call pass_suffix,$(1)).gltf)
+# $(call remapped,PASS,PAGE): the mesh after remapping pages 0..PAGE of pass PASS.
+remapped = $(if $(filter $(last_page),$(2)),$(call layout,$(1)),$(OUT)/adaptive$(call pass_suffix,$(1))-page$(2).gltf)
+remap_input = $(if $(filter 0,$(2)),$(call layout,$(call previous,$(1))),$(call remapped,$(1),$(call previous,$(2))))
 warp_flag =
-final_warp :=
+final_warps :=
+final_warp_flags :=
 endif
 final_layout := $(call layout,$(PASSES))
-final_warp_flag := $(call warp_flag,$(PASSES))
 
 .PHONY: all
 all: $(OUT)/final.exr $(OUT)/final.gltf $(OUT)/standard.gltf $(OUT)/report.json $(OUT)/pictures.stamp
@@ -108,54 +131,72 @@ $(OUT)/atlas.gltf: $(SCENE) $(unwrap_options) $(BIN)/unwrap
 	@mkdir -p $(OUT)
 	$(STAGE) unwrap $(BIN)/unwrap $(SCENE) -o $@ $(COMMON) --resolution $(RESOLUTION) --report $(OUT)/atlas-report.json $(UNWRAP_OPTS)
 
-$(OUT)/pass0.exr: $(OUT)/atlas.gltf $(bake_options) $(BIN)/bake
-	$(STAGE) bake-pass0 $(BIN)/bake $< -o $@ $(COMMON) --effect direct --samples $(SAMPLES) $(BAKE_OPTS)
+$(OUT)/pages.mk: $(OUT)/atlas.gltf
+	python3 -c 'import json, sys; print("PAGES :=", json.load(open(sys.argv[1]))["atlas"]["pages"])' \
+	  $(OUT)/atlas-report.json > $@.tmp && mv $@.tmp $@
 
-# One modification pass: the lightmap of pass k-1 gives warp k, and layout k.
+# The standard layout's bake of one page (pass 0).
+define standard_bake
+$(call page_dir,$(1))/pass0.exr: $(OUT)/atlas.gltf $(bake_options) $(BIN)/bake
+	@mkdir -p $$(@D)
+	$$(STAGE) bake-pass0$(call page_tag,$(1)) $(BIN)/bake $$< -o $$@ $(COMMON) --page $(1) --effect direct --samples $(SAMPLES) $(BAKE_OPTS)
+endef
+$(foreach p,$(pages),$(eval $(call standard_bake,$(p))))
+
+# One modification pass on one page: the lightmap of pass k-1 gives warp k,
+# and (mesh layout) layout k.  $(call modification_pass,PASS,PAGE)
 define modification_pass
-$(OUT)/gradient$(call pass_suffix,$(1)).exr: $(OUT)/pass$(call previous,$(1)).exr $(wavelet_options) $(BIN)/wavelet
-	$$(STAGE) wavelet$(1) $(BIN)/wavelet $$< -o $$@ $(COMMON) $(WAVELET_OPTS)
+$(call page_dir,$(2))/gradient$(call pass_suffix,$(1)).exr: $(call page_dir,$(2))/pass$(call previous,$(1)).exr $(wavelet_options) $(BIN)/wavelet
+	$$(STAGE) wavelet$(1)$(call page_tag,$(2)) $(BIN)/wavelet $$< -o $$@ $(COMMON) $(WAVELET_OPTS)
 
 ifeq ($(LAYOUT),warp)
-$(call warp_of,$(1)): $(OUT)/gradient$(call pass_suffix,$(1)).exr $(OUT)/atlas.gltf $(if $(filter 1,$(1)),,$(call warp_of,$(call previous,$(1)))) $(relax_options) $(BIN)/relax
-	$$(STAGE) relax$(1) $(BIN)/relax $$< -o $$@ $(COMMON) --atlas $(OUT)/atlas.gltf --cell $(CELL) \
-	  $(if $(filter 1,$(1)),,--previous $(call warp_of,$(call previous,$(1)))) $(RELAX_OPTS)
+$(call warp_of,$(1),$(2)): $(call page_dir,$(2))/gradient$(call pass_suffix,$(1)).exr $(OUT)/atlas.gltf $(if $(filter 1,$(1)),,$(call warp_of,$(call previous,$(1)),$(2))) $(relax_options) $(BIN)/relax
+	$$(STAGE) relax$(1)$(call page_tag,$(2)) $(BIN)/relax $$< -o $$@ $(COMMON) --atlas $(OUT)/atlas.gltf --page $(2) --cell $(CELL) \
+	  $(if $(filter 1,$(1)),,--previous $(call warp_of,$(call previous,$(1)),$(2))) $(RELAX_OPTS)
 else
-$(call warp_of,$(1)): $(OUT)/gradient$(call pass_suffix,$(1)).exr $(relax_options) $(BIN)/relax
-	$$(STAGE) relax$(1) $(BIN)/relax $$< -o $$@ $(COMMON) $(RELAX_OPTS)
+$(call warp_of,$(1),$(2)): $(call page_dir,$(2))/gradient$(call pass_suffix,$(1)).exr $(relax_options) $(BIN)/relax
+	$$(STAGE) relax$(1)$(call page_tag,$(2)) $(BIN)/relax $$< -o $$@ $(COMMON) $(RELAX_OPTS)
 
-$(call layout,$(1)): $(call layout,$(call previous,$(1))) $(call warp_of,$(1)) $(remap_options) $(BIN)/remap
-	$$(STAGE) remap$(1) $(BIN)/remap $$(word 1,$$^) $$(word 2,$$^) -o $$@ $(COMMON) --report $(OUT)/remap$(1)-report.json $(REMAP_OPTS)
+$(call remapped,$(1),$(2)): $(call remap_input,$(1),$(2)) $(call warp_of,$(1),$(2)) $(remap_options) $(BIN)/remap
+	$$(STAGE) remap$(1)$(call page_tag,$(2)) $(BIN)/remap $$(word 1,$$^) $$(word 2,$$^) -o $$@ $(COMMON) --page $(2) \
+	  --report $(call page_dir,$(2))/remap$(1)-report.json $(REMAP_OPTS)
 endif
 
-$(OUT)/pass$(1).exr: $(call layout,$(1)) $(if $(filter warp,$(LAYOUT)),$(call warp_of,$(1))) $(bake_options) $(BIN)/bake
-	$$(STAGE) bake-pass$(1) $(BIN)/bake $$< -o $$@ $(COMMON) --effect direct --samples $(SAMPLES) $(call warp_flag,$(1)) $(BAKE_OPTS)
+$(call page_dir,$(2))/pass$(1).exr: $(call layout,$(1)) $(if $(filter warp,$(LAYOUT)),$(call warp_of,$(1),$(2))) $(bake_options) $(BIN)/bake
+	$$(STAGE) bake-pass$(1)$(call page_tag,$(2)) $(BIN)/bake $$< -o $$@ $(COMMON) --page $(2) --effect direct --samples $(SAMPLES) $(call warp_flag,$(1),$(2)) $(BAKE_OPTS)
 endef
-$(foreach k,$(passes),$(eval $(call modification_pass,$(k))))
+$(foreach k,$(passes),$(foreach p,$(pages),$(eval $(call modification_pass,$(k),$(p)))))
 
-# The other effect layers are baked once, on the final layout.
-$(OUT)/ao.exr $(OUT)/indirect.exr: $(OUT)/%.exr: $(final_layout) $(final_warp) $(bake_options) $(BIN)/bake
-	$(STAGE) bake-$* $(BIN)/bake $< -o $@ $(COMMON) --effect $* --samples $(SAMPLES) $(final_warp_flag) $(BAKE_OPTS)
+# The other effect layers are baked once per page, on the final layout.
+define effect_bake
+$(call page_dir,$(2))/$(1).exr: $(final_layout) $(if $(filter warp,$(LAYOUT)),$(call warp_of,$(PASSES),$(2))) $(bake_options) $(BIN)/bake
+	$$(STAGE) bake-$(1)$(call page_tag,$(2)) $(BIN)/bake $(final_layout) -o $$@ $(COMMON) --page $(2) --effect $(1) --samples $(SAMPLES) \
+	  $(call warp_flag,$(PASSES),$(2)) $(BAKE_OPTS)
+endef
+$(foreach e,ao indirect,$(foreach p,$(pages),$(eval $(call effect_bake,$(e),$(p)))))
 
-layers := $(final_direct) $(addprefix $(OUT)/,$(addsuffix .exr,$(filter-out direct,$(effects))))
-layer_flags := $(if $(filter direct,$(effects)),--direct $(final_direct)) \
-               $(if $(filter ao,$(effects)),--ao $(OUT)/ao.exr) \
-               $(if $(filter indirect,$(effects)),--indirect $(OUT)/indirect.exr)
+final_directs := $(call in_pages,pass$(PASSES).exr)
+layers := $(final_directs) $(foreach e,$(filter-out direct,$(effects)),$(call in_pages,$(e).exr))
+layer_flags := $(if $(filter direct,$(effects)),$(call each_page,--direct,pass$(PASSES).exr)) \
+               $(if $(filter ao,$(effects)),$(call each_page,--ao,ao.exr)) \
+               $(if $(filter indirect,$(effects)),$(call each_page,--indirect,indirect.exr))
 
-$(OUT)/final.exr $(OUT)/final.gltf $(OUT)/final.glb &: $(layers) $(final_layout) $(final_warp) $(compose_options) $(BIN)/compose
-	$(STAGE) compose $(BIN)/compose -o $(OUT)/final.exr $(COMMON) $(layer_flags) --seams $(final_layout) $(final_warp_flag) \
-	  --png $(OUT)/final.png --scene-out $(OUT)/final.gltf --glb $(OUT)/final.glb $(COMPOSE_OPTS)
+$(OUT)/final.exr $(OUT)/final.gltf $(OUT)/final.glb &: $(layers) $(final_layout) $(final_warps) $(compose_options) $(BIN)/compose
+	$(STAGE) compose $(BIN)/compose $(call each_page,-o,final.exr) $(COMMON) $(layer_flags) --seams $(final_layout) $(final_warp_flags) \
+	  $(call each_page,--png,final.png) --scene-out $(OUT)/final.gltf --glb $(OUT)/final.glb $(COMPOSE_OPTS)
 
 # The standard layout finished the same way (its direct light, pass 0): the
 # left half of scripts/view.
-$(OUT)/standard.exr $(OUT)/standard.gltf &: $(OUT)/pass0.exr $(OUT)/atlas.gltf $(compose_options) $(BIN)/compose
-	$(STAGE) compose-standard $(BIN)/compose -o $(OUT)/standard.exr $(COMMON) --direct $(OUT)/pass0.exr \
+$(OUT)/standard.exr $(OUT)/standard.gltf &: $(call in_pages,pass0.exr) $(OUT)/atlas.gltf $(compose_options) $(BIN)/compose
+	$(STAGE) compose-standard $(BIN)/compose $(call each_page,-o,standard.exr) $(COMMON) $(call each_page,--direct,pass0.exr) \
 	  --seams $(OUT)/atlas.gltf --scene-out $(OUT)/standard.gltf $(COMPOSE_OPTS)
 
-$(OUT)/pictures.stamp: $(OUT)/final.exr $(OUT)/pass0.exr $(final_layout) $(final_warp) $(pictures_options) $(BIN)/preview
+# The pictures and the report read every page (their folders from atlas-report.json).
+final_warp := $(firstword $(final_warps))
+$(OUT)/pictures.stamp: $(OUT)/final.exr $(call in_pages,pass0.exr) $(final_layout) $(final_warps) $(pictures_options) $(BIN)/preview
 	CAMERA='$(CAMERA)' $(STAGE) preview $(ROOT)/scripts/pictures $(OUT) $(BIN) $(SCENE) $(final_layout) $(PASSES) $(final_warp)
 	@touch $@
 
-$(OUT)/report.json: $(OUT)/final.exr $(OUT)/pass0.exr $(final_direct)
-	$(STAGE) report python3 $(ROOT)/scripts/report.py $(OUT) $(BIN) $(SCENE) $(final_layout) $(final_direct) \
+$(OUT)/report.json: $(OUT)/final.exr $(call in_pages,pass0.exr) $(final_directs)
+	$(STAGE) report python3 $(ROOT)/scripts/report.py $(OUT) $(BIN) $(SCENE) $(final_layout) $(firstword $(final_directs)) \
 	  $(if $(final_warp),--warp $(final_warp)) > $@.tmp && mv $@.tmp $@
