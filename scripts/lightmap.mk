@@ -2,7 +2,7 @@
 # friendly wrapper):
 #
 #   make -f scripts/lightmap.mk SCENE=scenes/demo.gltf OUT=out/demo \
-#        [RESOLUTION=512] [SAMPLES=64] [PASSES=1] [EFFECTS=direct,ao,indirect] \
+#        [RESOLUTION=512] [TEXELS_PER_UNIT=T] [SAMPLES=64] [PASSES=1] [EFFECTS=direct,ao,indirect] \
 #        [UNWRAP_OPTS=...] [BAKE_OPTS=...] [WAVELET_OPTS=...] [RELAX_OPTS=...] \
 #        [LAYOUT=warp|mesh] [CELL=S] [REMAP_OPTS=...] [COMPOSE_OPTS=...]
 #
@@ -39,6 +39,9 @@ $(error LAYOUT must be warp or mesh, not "$(LAYOUT)")
 endif
 EFFECTS ?= direct
 THREADS ?= 0
+# Texels per metre; empty: the largest density that fits one atlas. Given,
+# unwrap packs as many RESOLUTION² pages as the charts need.
+TEXELS_PER_UNIT ?=
 UNWRAP_OPTS ?=
 BAKE_OPTS ?=
 # gamma < 1 lifts the weak transition energy of penumbrae and shadow tails.
@@ -68,7 +71,8 @@ effects := $(subst $(comma), ,$(EFFECTS))
 options = $(shell mkdir -p $(OUT)/.options && f=$(OUT)/.options/$(1) && \
   { [ -f $$f ] && [ "$$(cat $$f)" = '$(2)' ] || printf '%s' '$(2)' > $$f; } && echo $$f)
 
-unwrap_options := $(call options,unwrap,--resolution $(RESOLUTION) $(UNWRAP_OPTS))
+unwrap_flags := --resolution $(RESOLUTION) $(if $(TEXELS_PER_UNIT),--texels-per-unit $(TEXELS_PER_UNIT)) $(UNWRAP_OPTS)
+unwrap_options := $(call options,unwrap,$(unwrap_flags))
 bake_options := $(call options,bake,--samples $(SAMPLES) $(BAKE_OPTS))
 wavelet_options := $(call options,wavelet,$(WAVELET_OPTS))
 relax_options := $(call options,relax,$(LAYOUT) $(CELL) $(RELAX_OPTS))
@@ -79,7 +83,7 @@ compose_options := $(call options,compose,$(EFFECTS) $(COMPOSE_OPTS))
 CAMERA ?=
 pictures_options := $(call options,pictures,$(CAMERA))
 
-# Pages: with UNWRAP_OPTS=--texels-per-unit T the atlas may hold several
+# Pages: with TEXELS_PER_UNIT the atlas may have several
 # (docs/unwrap.md "Pages"). Page 0's files are in OUT, page p's in
 # OUT/page<p> under the same names; every stage but unwrap and compose runs
 # once per page, the pages in parallel under -j. pages.mk, written from
@@ -129,7 +133,7 @@ all: $(OUT)/final.exr $(OUT)/final.gltf $(OUT)/standard.gltf $(OUT)/report.json 
 
 $(OUT)/atlas.gltf: $(SCENE) $(unwrap_options) $(BIN)/unwrap
 	@mkdir -p $(OUT)
-	$(STAGE) unwrap $(BIN)/unwrap $(SCENE) -o $@ $(COMMON) --resolution $(RESOLUTION) --report $(OUT)/atlas-report.json $(UNWRAP_OPTS)
+	$(STAGE) unwrap $(BIN)/unwrap $(SCENE) -o $@ $(COMMON) --report $(OUT)/atlas-report.json $(unwrap_flags)
 
 $(OUT)/pages.mk: $(OUT)/atlas.gltf
 	python3 -c 'import json, sys; print("PAGES :=", json.load(open(sys.argv[1]))["atlas"]["pages"])' \

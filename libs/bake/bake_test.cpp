@@ -121,6 +121,31 @@ TEST(Bake, CoverageMarksExactlyTheTexelsOfReceivers) {
   EXPECT_EQ(r.stats.rays_shadow, 0u);  // no lights: nothing traced for them
 }
 
+// Two pages of one atlas, each filled by one mesh: a 4 m floor (page 0) and
+// a 1 m board facing down 0.5 m above its centre (page 1), under a point
+// light. The board gets no texels on page 0 and still shadows the floor.
+TEST(Bake, AReceiverOnAnotherPageShadowsButGetsNoTexels) {
+  lm::scene::Scene scene;
+  const int m = test::add_material(scene, Vector3d(1, 1, 1));
+  test::add_plane(scene, 4.0, 0.0, m);
+  const int board = test::add_mesh(scene, {{-0.5, -0.5, 0.5}, {-0.5, 0.5, 0.5}, {0.5, 0.5, 0.5}, {0.5, -0.5, 0.5}},
+                                   {{0, 1, 2}, {0, 2, 3}}, {{0, 0}, {0, 1}, {1, 1}, {1, 0}}, m);
+  scene.meshes[std::size_t(board)].lightmap_page = 1;
+  scene.atlas.pages = 2;
+  test::add_point_light(scene, Vector3d(0, 0, 2), 10);
+  BakeOptions options;
+  options.resolution = 16;
+  const BakeResult floor = bake(prepare(scene, "t"), options, "t");
+  EXPECT_EQ(floor.stats.texels_covered, 256u);
+  EXPECT_EQ(floor.lightmap.at(0, 8, 8), 0.0f);  // under the board
+  EXPECT_NEAR(floor.lightmap.at(0, 0, 0), test::point_irradiance(10, 0, 0, 2, test::texel_world(0, 16, 4),
+                                                                  test::texel_world(0, 16, 4)), 1e-3);
+  lm::scene::select_page(scene, 1, "t");
+  const BakeResult boards = bake(prepare(scene, "t"), options, "t");
+  EXPECT_EQ(boards.stats.texels_covered, 256u);
+  EXPECT_EQ(boards.lightmap.at(0, 8, 8), 0.0f);  // it faces away from the light
+}
+
 // A 1 m floor (z = 0, facing +z) and a 1 m wall (x = 0, facing +x) meeting
 // at the crease x = z = 0, lit by a point light in front of both. Each face
 // maps to a 0.4 × 0.9 UV rectangle whose crease edge lies 0.6 texel into

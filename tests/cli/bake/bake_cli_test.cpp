@@ -170,6 +170,16 @@ TEST(BakeCli, MeshWithoutLightmapUvsSaysToRunUnwrap) {
   EXPECT_NE(run.err.find("has no lightmap UVs (TEXCOORD_1); run unwrap first"), std::string::npos) << run.err;
 }
 
+TEST(BakeCli, APageTheAtlasDoesNotHaveIsRejected) {
+  const fs::path dir = lm::test::scratch_dir();
+  const std::string scene = PlaneGltf{}.write(dir);
+  const fs::path out = dir / "lm.exr";
+  const auto run = lm::test::run("bake", quote(scene) + " -o " + quote(out) + " --resolution 16 --page 1");
+  expect_failure_without_output(run, scene, out);
+  EXPECT_NE(run.err.find("no lightmap page 1 (the atlas has 1 page)"), std::string::npos) << run.err;
+  EXPECT_EQ(lm::test::run("bake", quote(scene) + " -o " + quote(out) + " --page -1").exit_code, 2);
+}
+
 TEST(BakeCli, ObjWithoutTextureCoordinatesNamesThemAsTheObjDoes) {
   const fs::path dir = lm::test::scratch_dir();
   const fs::path scene = dir / "quad.obj", out = dir / "lm.exr";
