@@ -1,8 +1,10 @@
 // The unwrapper: lightmap UVs (TEXCOORD_1) for every receiver triangle of a
 // scene in one shared atlas (docs/conventions.md "Scenes and meshes"). Charts
 // (grow_charts.h) are parameterized (parameterize.h) in parallel and packed at
-// one texel density (pack.h); vertices are split where a seam runs through
-// them, every attribute copied. Emitters get no lightmap UVs.
+// one texel density (pack.h), on several pages when one cannot hold them;
+// vertices are split where a seam runs through them, every attribute copied,
+// and a mesh whose charts span pages becomes one mesh per page. Emitters get
+// no lightmap UVs.
 #pragma once
 
 #include <vector>
