@@ -108,6 +108,7 @@ struct Placement {
   int candidate = -1;
   int x = 0, y = 0;
   int page = 0;
+  double density = 0;  // of a chart shrunk to fit a page (fit_to_page); 0: the packing's
 };
 
 // The outcome of one chart's sweep down the rows.
@@ -191,7 +192,8 @@ void apply(std::vector<ChartUV>& charts, const Attempt& a, double density, int r
   for (size_t i = 0; i < charts.size(); ++i) {
     const Placement& p = a.placement[i];
     const Candidate& k = a.candidates[i][p.candidate];
-    const double cs = std::cos(k.angle) * density, sn = std::sin(k.angle) * density;
+    const double d = p.density > 0 ? p.density : density;
+    const double cs = std::cos(k.angle) * d, sn = std::sin(k.angle) * d;
     const Eigen::Vector2d offset = k.shift + Eigen::Vector2d(p.x, p.y);
     for (auto& uv : charts[i].uv)
       uv = (Eigen::Vector2d(cs * uv.x() - sn * uv.y(), sn * uv.x() + cs * uv.y()) + offset) / resolution;
@@ -239,53 +241,91 @@ bool place_mesh(const MeshCharts& mesh, int page_index, Occupancy& page, Attempt
   return true;
 }
 
-// The pages, opened as needed: `mesh` on the first that holds it whole.
+// The pages, opened as needed: `mesh` on the first open page that holds it
+// whole. Pages fill largest mesh first, so an old page has little room
+// left: only the last kOpenPages stay open, which bounds the memory of a
+// level of many pages (an occupancy bitmap can take 32 MB).
 class Pages {
  public:
+  static constexpr std::size_t kOpenPages = 4;
+
   Pages(const PackOptions& o, Attempt& a) : o_(o), a_(a) {}
 
   bool place_on_open_page(const MeshCharts& mesh) {
-    for (std::size_t p = 0; p < pages_.size(); ++p)
-      if (place_mesh(mesh, int(p), pages_[p], a_, o_.resolution)) return true;
+    for (OpenPage& page : open_)
+      if (place_mesh(mesh, page.index, page.occupancy, a_, o_.resolution)) return true;
     return false;
   }
 
   bool place_on_new_page(const MeshCharts& mesh) {
-    Occupancy page(o_.resolution);
-    if (!place_mesh(mesh, int(pages_.size()), page, a_, o_.resolution)) return false;
-    if (int(pages_.size()) == o_.max_pages)
+    Occupancy occupancy(o_.resolution);
+    if (!place_mesh(mesh, count_, occupancy, a_, o_.resolution)) return false;
+    if (count_ == o_.max_pages)
       throw Error(std::to_string(o_.max_pages) + " lightmap pages of " + std::to_string(o_.resolution) + "x" +
                   std::to_string(o_.resolution) + " cannot hold the charts at " + std::to_string(o_.texels_per_unit) +
                   " texels per unit (raise --max-pages or lower --texels-per-unit)");
-    pages_.push_back(std::move(page));
+    if (open_.size() == kOpenPages) open_.erase(open_.begin());
+    open_.push_back({count_++, std::move(occupancy)});
     return true;
   }
 
-  int count() const { return int(pages_.size()); }
+  int count() const { return count_; }
 
  private:
+  struct OpenPage {
+    int index;
+    Occupancy occupancy;
+  };
   const PackOptions& o_;
   Attempt& a_;
-  std::vector<Occupancy> pages_;
+  std::vector<OpenPage> open_;
+  int count_ = 0;
 };
+
+// A chart no page holds at the packing's density is packed at the largest
+// density, in steps of 5%, at which an empty page holds it (as a production
+// baker scales down an object larger than its largest lightmap): its
+// candidates are made again there. Returns that density, or 0 when the
+// chart fits as it is.
+double fit_to_page(const Item& item, std::vector<Candidate>& cands, double density, const PackOptions& o,
+                   const Occupancy& empty) {
+  auto fits = [&] { return lowest_placement(cands, std::vector<int>(cands.size(), 0), empty, o.resolution).placement.candidate >= 0; };
+  if (fits()) return 0;
+  int side = INT_MAX;
+  for (const Candidate& k : cands) side = std::min(side, std::max(k.shape.padded.width, k.shape.padded.height));
+  double scaled = density * std::min(1.0, 0.98 * o.resolution / side);
+  for (;; scaled *= 0.95) {
+    cands.clear();
+    for (double angle : item.angles) cands.push_back(make_candidate(item, angle, scaled, o));
+    if (fits()) return scaled;
+  }
+}
 
 // Pages for charts that do not fit one atlas at their density: meshes,
 // largest first, each on the first page that holds all its charts (a mesh
 // on one page is drawn with one lightmap), a new page when none does. A
 // mesh larger than a page is split between pages chart by chart (unwrap
 // writes a primitive per page).
-int pack_pages(const std::vector<Item>& items, const std::vector<int>& order, const PackOptions& o, Attempt& a) {
+int pack_pages(const std::vector<Item>& items, const std::vector<int>& order, const PackOptions& o, Attempt& a,
+               PackResult& result) {
+  const Occupancy empty(o.resolution);
+  std::vector<double> shrunk(items.size(), 0);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    shrunk[i] = fit_to_page(items[i], a.candidates[i], o.texels_per_unit, o, empty);
+    if (shrunk[i] == 0) continue;
+    ++result.shrunk_charts;
+    result.least_density = result.least_density > 0 ? std::min(result.least_density, shrunk[i]) : shrunk[i];
+  }
   Pages pages(o, a);
   for (const MeshCharts& mesh : charts_by_mesh(items, order, a)) {
     if (pages.place_on_open_page(mesh) || pages.place_on_new_page(mesh)) continue;
     for (int chart : mesh.charts) {
       const MeshCharts alone{mesh.mesh, {chart}, a.candidates[std::size_t(chart)][0].shape.raw.texels()};
       if (!pages.place_on_open_page(alone) && !pages.place_on_new_page(alone))
-        throw Error("a chart of mesh " + std::to_string(mesh.mesh) + " is larger than a " + std::to_string(o.resolution) +
-                    "x" + std::to_string(o.resolution) + " page at " + std::to_string(o.texels_per_unit) +
-                    " texels per unit");
+        throw Error("internal error: a chart fitted to a page does not fit an empty one");
     }
   }
+  for (std::size_t i = 0; i < items.size(); ++i) a.placement[i].density = shrunk[i];
   return pages.count();
 }
 
@@ -306,9 +346,11 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
   const std::string what = std::to_string(charts.size()) + " charts with " + std::to_string(o.padding) +
                            " texels of padding";
   if (o.texels_per_unit > 0) {
-    // The charts' own area in texels (no padding) bounds the pages from below.
-    const double least_pages = std::accumulate(area.begin(), area.end(), 0.0) * o.texels_per_unit * o.texels_per_unit /
-                               (double(o.resolution) * o.resolution);
+    // The charts' own area in texels (no padding, and a page at most: a larger
+    // chart is scaled down to one) bounds the pages from below.
+    const double page_texels = double(o.resolution) * o.resolution;
+    double least_pages = 0;
+    for (const double a : area) least_pages += std::min(a * o.texels_per_unit * o.texels_per_unit, page_texels) / page_texels;
     if (least_pages > o.max_pages)
       throw Error("the " + what + " need at least " + std::to_string(int(std::ceil(least_pages))) + " pages of " +
                   std::to_string(o.resolution) + "x" + std::to_string(o.resolution) + " at " +
@@ -320,7 +362,7 @@ PackResult pack_charts(std::vector<ChartUV>& charts, const PackOptions& o) {
     if (!a.fits && o.max_pages == 1)
       throw Error("a " + std::to_string(o.resolution) + "x" + std::to_string(o.resolution) + " atlas cannot hold the " +
                   what + " at " + std::to_string(o.texels_per_unit) + " texels per unit");
-    if (!a.fits) result.pages = pack_pages(items, order, o, a);
+    if (!a.fits) result.pages = pack_pages(items, order, o, a, result);
     apply(charts, a, o.texels_per_unit, o.resolution);
     result.texels_per_unit = o.texels_per_unit;
     return result;

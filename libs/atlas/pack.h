@@ -26,8 +26,9 @@ struct PackOptions {
   /// Pages of resolution² texels at most: with texels_per_unit given and the
   /// charts too many for one atlas, each mesh goes on the first page that
   /// holds all its charts (largest mesh first), a new page opens when none
-  /// does, and a mesh no page holds whole is split chart by chart. Without
-  /// texels_per_unit there is one page.
+  /// does, and a mesh no page holds whole is split chart by chart (a chart
+  /// no page holds at that density is scaled down until one does: PackResult
+  /// counts them). Without texels_per_unit there is one page.
   int max_pages = 64;
 };
 
@@ -35,6 +36,10 @@ struct PackResult {
   double texels_per_unit = 0;
   int attempts = 0;  ///< packings tried
   int pages = 1;     ///< pages used (ChartUV::page)
+  /// Charts larger than a page at texels_per_unit, packed at a lower density
+  /// (the largest, in 5% steps, that fits a page); the least such density.
+  int shrunk_charts = 0;
+  double least_density = 0;
 };
 
 /// Packs `charts` (chart-space UVs in metres) in place: their UVs become

@@ -141,6 +141,30 @@ TEST(Pack, AMeshLargerThanAPageIsSplitChartByChart) {
   expect_every_page_valid(charts, r, 256);
 }
 
+// A floor twice as wide as a page at the density asked is packed at the
+// density at which one page holds it; the other charts keep theirs.
+TEST(Pack, AChartLargerThanAPageIsScaledDownToFitOne) {
+  std::vector<ChartUV> charts = charts_of_meshes(40, 1.0, 4);
+  const double density = 2 * pack_charts(charts, options(256)).texels_per_unit;
+  charts = charts_of_meshes(40, 1.0, 4);
+  ChartUV floor;
+  const double side = 2 * 256 / density;
+  floor.uv = {{0, 0}, {side, 0}, {side, side}, {0, side}};
+  for (const auto& p : floor.uv) floor.xyz.emplace_back(p.x(), p.y(), 0);
+  floor.tri = {{0, 1, 2}, {0, 2, 3}};
+  floor.mesh = 4;
+  charts.push_back(floor);
+  const PackResult r = pack_charts(charts, options(256, density));
+  EXPECT_EQ(r.shrunk_charts, 1);
+  EXPECT_LT(r.least_density, 0.5 * density);
+  EXPECT_GT(r.least_density, 0.4 * density);
+  expect_every_page_valid(charts, r, 256);
+  for (std::size_t c = 0; c + 1 < charts.size(); ++c)
+    EXPECT_NEAR(std::sqrt(charts[c].uv_area() / charts[c].surface_area()) * 256, density, 1e-9 * density);
+  EXPECT_NEAR(std::sqrt(charts.back().uv_area() / charts.back().surface_area()) * 256, r.least_density,
+              1e-9 * density);
+}
+
 TEST(Pack, MorePagesThanAllowedIsAnErrorBeforePacking) {
   std::vector<ChartUV> charts = random_charts(40, 1.0);
   PackOptions o = options(64, 1e4);  // ~10^4 pages' worth of texels

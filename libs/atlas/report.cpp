@@ -97,7 +97,7 @@ std::string report_json(const UnwrapReport& r) {
   if (r.pages > 1) j["page_coverage"] = r.page_coverage;
   j["stretch"] = {{"l2", r.l2_stretch}, {"linf", r.linf_stretch}};
   j["texel_density"] = {{"target", r.texels_per_unit}, {"min", r.density_min}, {"max", r.density_max},
-                        {"cv", r.density_cv}};
+                        {"cv", r.density_cv}, {"charts_below_target", r.shrunk_charts}};
   j["seam_length"] = r.seam_length;
   j["pack_attempts"] = r.pack_attempts;
   j["seconds"] = {{"charts", r.seconds_charts}, {"parameterize", r.seconds_parameterize}, {"pack", r.seconds_pack},

@@ -17,6 +17,8 @@ struct UnwrapReport {
   double texels_per_unit = 0;
   int charts = 0;
   int pages = 1;                 ///< lightmap pages (PackOptions::max_pages)
+  int shrunk_charts = 0;         ///< charts larger than a page, packed below texels_per_unit (PackResult)
+  double least_density = 0;      ///< the lowest density of a shrunk chart
   ParameterizeStats methods;
   int receiver_triangles = 0;
   TriangleCounts triangles;      ///< left out by kind, and layered apart (warnings)

@@ -85,6 +85,8 @@ std::vector<ChartUV> pack_as_stored(std::vector<ChartUV> charts, const PackOptio
     r.texels_per_unit = p.texels_per_unit;
     r.pack_attempts += p.attempts;
     r.pages = p.pages;
+    r.shrunk_charts = p.shrunk_charts;
+    r.least_density = p.least_density;
     round_as_stored(packed);
     // The packer keeps the padding exactly (raster.h): checked without the slack the check allows.
     std::vector<std::vector<int>> left_out(charts.size());

@@ -1,5 +1,6 @@
 // unwrap: lightmap UVs (TEXCOORD_1) for every receiver triangle of a scene,
 // in one shared atlas at one texel density.
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,12 @@ void add_options(CLI::App& app, Args& a) {
   app.add_option("--report", a.report, "Write a JSON report (charts, coverage, stretch, density, seams, times)");
 }
 
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
 // One line per kind, with its count (docs/unwrap.md "Degenerate input").
 void warn_about(const lm::atlas::UnwrapReport& r) {
   const lm::atlas::TriangleCounts& t = r.triangles;
@@ -54,6 +61,9 @@ void warn_about(const lm::atlas::UnwrapReport& r) {
   warn(t.sliver_in_uv, "sliver triangles (thinner than float32 UVs resolve at this resolution) left out");
   warn(t.duplicate, "duplicated triangles (same corners and winding as another) left out");
   warn(t.non_manifold, "triangles on non-manifold edges or vertices charted apart");
+  if (r.shrunk_charts > 0)
+    lm::cli::warn(std::to_string(r.shrunk_charts) + " charts larger than a page packed at a lower density (down to " +
+                  number(r.least_density) + " texels per unit)");
 }
 
 // unwrap writes every receiver's TEXCOORD_1: a base colour texture looked
@@ -83,8 +93,8 @@ void run_unwrap(const Args& a) {
   warn_about(result.report);
   if (result.report.pages > 1)
     lm::cli::warn(a.input + ": " + std::to_string(result.report.pages) + " lightmap pages of " +
-                  std::to_string(a.unwrap.pack.resolution) + "² at " + std::to_string(result.report.texels_per_unit) +
-                  " texels per unit (every later stage takes --page)");
+                  std::to_string(a.unwrap.pack.resolution) + "² at " + number(result.report.texels_per_unit) +
+                  " texels per unit (bake, relax and remap take --page)");
   lm::scene::write_scene(a.output, result.scene);
   if (!a.report.empty()) lm::write_file_bytes(a.report, lm::atlas::report_json(result.report));
 }
