@@ -165,11 +165,14 @@ TEST(Pack, AChartLargerThanAPageIsScaledDownToFitOne) {
               1e-9 * density);
 }
 
-TEST(Pack, MorePagesThanAllowedIsAnErrorBeforePacking) {
+TEST(Pack, MorePagesThanAllowedIsAnError) {
+  // Each of 40 charts fills a page at this density: 40 pages at least, known before packing.
   std::vector<ChartUV> charts = random_charts(40, 1.0);
-  PackOptions o = options(64, 1e4);  // ~10^4 pages' worth of texels
+  PackOptions o = options(64, 1e4);
+  o.max_pages = 16;
   EXPECT_THROW(pack_charts(charts, o), Error);
-  o.texels_per_unit = 2 * pack_charts(charts, options(64)).texels_per_unit;
+  charts = random_charts(40, 1.0);
+  o.texels_per_unit = 2 * pack_charts(charts, options(64)).texels_per_unit;  // about four pages
   o.max_pages = 2;
   charts = random_charts(40, 1.0);
   EXPECT_THROW(pack_charts(charts, o), Error);
