@@ -237,7 +237,7 @@ TEST(UnwrapCli, ResolutionTooSmallForTheCharts) {
                                 dir / "out.gltf");
   expect_failure_without_output(in.string() + " -o " + (dir / "out.gltf").string() + " --texels-per-unit 1000 --max-pages 1",
                                 in, dir / "out.gltf");
-  expect_failure_without_output(in.string() + " -o " + (dir / "out.gltf").string() + " --texels-per-unit 1e6", in,
+  expect_failure_without_output(in.string() + " -o " + (dir / "out.gltf").string() + " --texels-per-unit 1e6 --max-pages 4", in,
                                 dir / "out.gltf");
 }
 
