@@ -7,7 +7,9 @@ reports (atlas-report.json, remap*-report.json), and an `evaluate` run that
 compares the adaptive layout with the standard one on the same surface
 points (error and texel density at shadow edges and elsewhere), each direct
 bake scored after compose's gutter fill (OUTDIR/filled-*.exr), as a GPU
-would read it.
+would read it. With lightmap pages, FINAL_LIGHTMAP and FINAL_WARP name page
+0's files; page p's are the same names in OUTDIR/page<p>/, and evaluate
+scores every page.
 With --table, prints the short human-readable summary instead (the demo's).
 """
 import json
@@ -48,18 +50,29 @@ def gutter_fill_command(bin_dir, lightmap, result):
             "-o", str(result), "--quiet"]
 
 
-def gutter_filled(out, bin_dir, lightmap):
-    """The direct bake `lightmap` after compose's gutter fill, as OUT/filled-NAME."""
-    result = out / f"filled-{pathlib.Path(lightmap).name}"
+def gutter_filled(bin_dir, lightmap):
+    """The direct bake `lightmap` after compose's gutter fill, as filled-NAME beside it."""
+    lightmap = pathlib.Path(lightmap)
+    result = lightmap.parent / f"filled-{lightmap.name}"
     subprocess.run(gutter_fill_command(bin_dir, lightmap, result), check=True)
     return result
 
 
+def page_files(out, path):
+    """`path` (a file of page 0, in OUT) for every lightmap page of the atlas: page p's is in OUT/page<p>/
+    under the same name (scripts/lightmap.mk)."""
+    pages = load_json(out / "atlas-report.json")["atlas"].get("pages", 1)
+    name = pathlib.Path(path).name
+    return [pathlib.Path(path)] + [out / f"page{p}" / name for p in range(1, pages)]
+
+
 def evaluation(out, bin_dir, scene, final_layout, final_lightmap, warp, points):
     result = out / "evaluate.json"
-    through = ["--warp", warp] if warp else []
-    subprocess.run([str(bin_dir / "evaluate"), scene, final_layout, str(gutter_filled(out, bin_dir, final_lightmap)),
-                    *through, "--compare", str(out / "atlas.gltf"), str(gutter_filled(out, bin_dir, out / "pass0.exr")),
+    through = [flag for w in page_files(out, warp) for flag in ("--warp", str(w))] if warp else []
+    final = [str(gutter_filled(bin_dir, lightmap)) for lightmap in page_files(out, final_lightmap)]
+    standard = [str(gutter_filled(bin_dir, lightmap)) for lightmap in page_files(out, out / "pass0.exr")]
+    subprocess.run([str(bin_dir / "evaluate"), scene, final_layout, *final, *through,
+                    "--compare", str(out / "atlas.gltf"), *standard,
                     "--points", str(points), "--json", str(result), "--quiet"],
                    check=True, stdout=subprocess.DEVNULL)
     return load_json(result)
