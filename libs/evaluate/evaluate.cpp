@@ -13,11 +13,28 @@ namespace lm::evaluate {
 
 namespace {
 
-void require_rgb(const LayoutInput& input) {
-  if (!input.lightmap) return;
+void require_rgb(const PageInput& page) {
+  if (!page.lightmap) return;
   for (const char* name : {"R", "G", "B"}) {
-    if (!input.lightmap->has_channel(name)) throw Error(input.lightmap_path, std::string("missing channel ") + name);
+    if (!page.lightmap->has_channel(name)) throw Error(page.lightmap_path, std::string("missing channel ") + name);
   }
+}
+
+// A layout's pages have lightmaps all or none: its errors are of the whole scene.
+bool has_lightmaps(const LayoutInput& input) {
+  const auto with_map = std::count_if(input.pages.begin(), input.pages.end(),
+                                      [](const PageInput& page) { return page.lightmap != nullptr; });
+  if (with_map != 0 && std::size_t(with_map) != input.pages.size()) {
+    throw Error(input.mesh_path, "lightmaps for " + std::to_string(with_map) + " of its " +
+                                     std::to_string(input.pages.size()) + " pages: give all or none");
+  }
+  return with_map != 0;
+}
+
+std::vector<PageSampling> sampling_of(const LayoutInput& input) {
+  std::vector<PageSampling> pages;
+  for (const PageInput& page : input.pages) pages.push_back(page.sampling);
+  return pages;
 }
 
 std::vector<LayoutPoint> locate_all(const LayoutLookup& lookup, const std::vector<SurfacePoint>& points) {
@@ -31,7 +48,8 @@ std::vector<LayoutPoint> locate_all(const LayoutLookup& lookup, const std::vecto
 
 // The `count` points of largest error, ties broken by point index so the order is deterministic.
 std::vector<WorstPoint> worst_points(const std::vector<Vector3d>& value, const std::vector<Vector3d>& reference,
-                                     const std::vector<LayoutPoint>& located, const Image& lightmap, int count) {
+                                     const std::vector<LayoutPoint>& located, const std::vector<PageInput>& pages,
+                                     int count) {
   std::vector<double> error(located.size());
   for (std::size_t i = 0; i < located.size(); ++i) error[i] = point_error(value[i], reference[i]);
   std::vector<int> order(located.size());
@@ -42,25 +60,27 @@ std::vector<WorstPoint> worst_points(const std::vector<Vector3d>& value, const s
   std::vector<WorstPoint> worst;
   for (auto it = order.begin(); it != kept; ++it) {
     const LayoutPoint& p = located[std::size_t(*it)];
-    worst.push_back({*it, error[std::size_t(*it)], p, texels_read(lightmap, p.uv)});
+    worst.push_back({*it, error[std::size_t(*it)], p, texels_read(*pages[std::size_t(p.page)].lightmap, p.uv)});
   }
   return worst;
 }
 
 LayoutResult evaluate_layout(const LayoutInput& input, const Evaluation& ev) {
-  require_rgb(input);
-  const LayoutLookup lookup(*input.mesh, input.mesh_path, input.width, input.height, input.warp);
+  for (const PageInput& page : input.pages) require_rgb(page);
+  const std::vector<PageSampling> sampling = sampling_of(input);
+  const LayoutLookup lookup(*input.mesh, input.mesh_path, sampling);
   const std::vector<LayoutPoint> located = locate_all(lookup, ev.points);
   LayoutResult r;
   r.mesh_path = input.mesh_path;
-  r.lightmap_path = input.lightmap_path;
-  r.width = input.width;
-  r.height = input.height;
-  r.has_errors = input.lightmap != nullptr;
-  r.memory = layout_memory(*input.mesh, input.width, input.height, input.warp);
+  for (const PageInput& page : input.pages) {
+    r.lightmap_paths.push_back(page.lightmap_path);
+    r.page_sizes.push_back({page.sampling.width, page.sampling.height});
+  }
+  r.has_errors = has_lightmaps(input);
+  r.memory = layout_memory(*input.mesh, sampling);
   for (const LayoutPoint& p : located) {
     r.density.push_back(p.texel_density);
-    if (r.has_errors) r.value.push_back(lightmap_value(*input.lightmap, p.uv));
+    if (r.has_errors) r.value.push_back(lightmap_value(*input.pages[std::size_t(p.page)].lightmap, p.uv));
     r.max_distance = std::max(r.max_distance, p.distance);
     if (p.distance > kFarFraction * ev.scene_diagonal) ++r.far_points;
   }
@@ -70,7 +90,7 @@ LayoutResult evaluate_layout(const LayoutInput& input, const Evaluation& ev) {
     r.all = error_stats(r.value, ev.reference);
     r.transition = error_stats(r.value, ev.reference, ev.is_transition);
     r.elsewhere = error_stats(r.value, ev.reference, elsewhere);
-    r.worst = worst_points(r.value, ev.reference, located, *input.lightmap, ev.options.worst);
+    r.worst = worst_points(r.value, ev.reference, located, input.pages, ev.options.worst);
   }
   r.density_all = selected_mean(r.density);
   r.density_transition = selected_mean(r.density, ev.is_transition);

@@ -28,15 +28,21 @@ struct EvaluateOptions {
   ReferenceOptions reference;
 };
 
-/// A layout to evaluate: a mesh with TEXCOORD_1 and, optionally, its lightmap
-/// (without one only the texel density is measured, at width × height).
+/// One lightmap page of a layout to evaluate: its lightmap (without one only
+/// the texel density is measured, at sampling's size) and how it is read.
+struct PageInput {
+  const Image* lightmap = nullptr;  ///< R, G, B required; null = density only
+  std::string lightmap_path;
+  PageSampling sampling;  ///< the lightmap's size, when there is one, and its warp map
+};
+
+/// A layout to evaluate: a mesh with TEXCOORD_1 and its lightmap pages, a
+/// point on a mesh of page k read from page k (scene::Mesh::lightmap_page).
 struct LayoutInput {
   const lm::scene::Scene* mesh = nullptr;
   std::string mesh_path;
-  const Image* lightmap = nullptr;  ///< R, G, B required; null = density only
-  std::string lightmap_path;
-  int width = 0, height = 0;  ///< the lightmap's, when there is one
-  const warp::WarpGrid* warp = nullptr;  ///< the warp map the lightmap is read through, if any
+  /// One per page of mesh->atlas, in page order; all with a lightmap or none.
+  std::vector<PageInput> pages;
 };
 
 /// A point of large error on one layout: where the layout found it and
@@ -48,9 +54,15 @@ struct WorstPoint {
   std::array<TexelRead, 4> texels;
 };
 
-struct LayoutResult {
-  std::string mesh_path, lightmap_path;
+/// The size of a lightmap page, texels.
+struct PageSize {
   int width = 0, height = 0;
+};
+
+struct LayoutResult {
+  std::string mesh_path;
+  std::vector<std::string> lightmap_paths;  ///< by page; empty strings for a density-only layout
+  std::vector<PageSize> page_sizes;         ///< by page, the size its densities are taken at
   bool has_errors = false;  ///< false for a density-only layout
   ErrorStats all, transition, elsewhere;
   double density_transition = 0;  ///< mean texels/m² at transition points
@@ -61,7 +73,7 @@ struct LayoutResult {
   std::vector<Eigen::Vector3d> value;  ///< per point, lux (empty without a lightmap)
   std::vector<double> density;         ///< per point, texels/m²
   std::vector<WorstPoint> worst;       ///< EvaluateOptions::worst of them, largest error first
-  LayoutMemory memory;                 ///< texels, warp nodes, vertices and indices it holds
+  LayoutMemory memory;                 ///< texels, warp nodes, vertices and indices it holds, all pages
 };
 
 struct Evaluation {
@@ -77,8 +89,8 @@ struct Evaluation {
 };
 
 /// Evaluates every layout on the same points. Throws lm::Error naming the
-/// file for a scene without receivers, a layout without TEXCOORD_1 or a
-/// lightmap without R, G, B.
+/// file for a scene without receivers, a layout without TEXCOORD_1 or with
+/// pages other than its atlas's, or a lightmap without R, G, B.
 Evaluation evaluate(const lm::scene::Scene& scene, const std::string& scene_path,
                     const std::vector<LayoutInput>& layouts, const EvaluateOptions& options);
 

@@ -47,9 +47,7 @@ LayoutInput layout(const lm::scene::Scene& mesh, const Image* map, int size) {
   LayoutInput in;
   in.mesh = &mesh;
   in.mesh_path = "mesh.gltf";
-  in.lightmap = map;
-  in.lightmap_path = "lm.exr";
-  in.width = in.height = size;
+  in.pages = {PageInput{map, "lm.exr", {size, size, nullptr}}};
   return in;
 }
 
@@ -231,11 +229,62 @@ TEST(Evaluate, SameResultsAtOneAndTwoThreads) {
   EXPECT_EQ(format_json(one), format_json(two));
 }
 
+// The plane as a layout of two pages: x < 0 on page 0, x > 0 on page 1, each over the whole of its page.
+lm::scene::Scene two_page_plane() {
+  lm::scene::Scene scene;
+  test::add_rectangle(scene, -1, 0, -1, 1, 2);
+  test::add_rectangle(scene, 0, 1, -1, 1, 2);
+  scene.meshes[1].lightmap_page = 1;
+  scene.atlas.pages = 2;
+  return scene;
+}
+
+// A size × size map of the half x0 ≤ x ≤ x0 + 1 of the plane: a perfect baker's page.
+Image baked_half(int size, double x0) {
+  return baked(size, [x0](double x, double y) { return field(x0 + (x + 1) / 2, y); });
+}
+
+TEST(Evaluate, EachPointIsReadOnItsMeshsPageAtThatPagesSize) {
+  const lm::scene::Scene scene = lit_plane(), layout_mesh = two_page_plane();
+  const Image left = baked_half(256, -1), right = baked_half(128, 0);
+  LayoutInput pages{&layout_mesh, "pages.gltf", {{&left, "left.exr", {256, 256}}, {&right, "right.exr", {128, 128}}}};
+  EvaluateOptions options;
+  options.points = 2000;
+  const Evaluation ev = evaluate(scene, "scene.gltf", {pages}, options);
+  const LayoutResult& r = ev.layouts[0];
+  // Bilinear error of the smooth field (as in SmoothFieldBakedAtHighResolutionHasNearZeroError),
+  // plus the half-texel clamp along the pages' common edge.
+  EXPECT_LT(r.all.rmse, 0.05);
+  for (std::size_t i = 0; i < ev.points.size(); ++i) {
+    // 256² texels over the left 2 m², 128² over the right.
+    const double expected = ev.points[i].position.x() < 0 ? 256.0 * 256.0 / 2 : 128.0 * 128.0 / 2;
+    ASSERT_NEAR(r.density[i], expected, 1e-6) << ev.points[i].position.transpose();
+  }
+  EXPECT_EQ(r.memory.texels, 256u * 256u + 128u * 128u);
+  // The pages swapped: every point reads the other half's light.
+  std::swap(pages.pages[0], pages.pages[1]);
+  EXPECT_GT(evaluate(scene, "scene.gltf", {pages}, options).layouts[0].all.rmse, 1.0);
+}
+
+TEST(Evaluate, PagesOtherThanTheAtlasesAreAnErrorNamingTheLayout) {
+  const lm::scene::Scene scene = lit_plane(), layout_mesh = two_page_plane();
+  const Image left = baked_half(16, -1);
+  const LayoutInput one{&layout_mesh, "pages.gltf", {{&left, "left.exr", {16, 16}}}};
+  try {
+    evaluate(scene, "scene.gltf", {one}, EvaluateOptions{});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "pages.gltf: the atlas has 2 lightmap pages, 1 given to look up");
+  }
+  const LayoutInput half{&layout_mesh, "pages.gltf", {{&left, "left.exr", {16, 16}}, {nullptr, "", {16, 16}}}};
+  EXPECT_THROW(evaluate(scene, "scene.gltf", {half}, EvaluateOptions{}), Error);
+}
+
 TEST(Evaluate, LightmapWithoutRgbIsAnErrorNamingIt) {
   const lm::scene::Scene scene = lit_plane();
   const Image map(8, 8, {"Y"}, 1.0f);
   LayoutInput in = layout(scene, &map, 8);
-  in.lightmap_path = "grey.exr";
+  in.pages[0].lightmap_path = "grey.exr";
   try {
     evaluate(scene, "scene.gltf", {in}, EvaluateOptions{});
     FAIL() << "no error";

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <Eigen/LU>
 
@@ -40,10 +41,14 @@ std::array<TexelRead, 4> texels_read(const Image& lightmap, const Vector2d& uv) 
           read(f.x0, f.y1, (1 - f.tx) * f.ty), read(f.x1, f.y1, f.tx * f.ty)};
 }
 
-LayoutLookup::LayoutLookup(const lm::scene::Scene& mesh, const std::string& path, int width, int height,
-                           const warp::WarpGrid* warp)
-    : surface_(receiver_surface(mesh, path, /*with_uvs=*/true)), width_(width), height_(height), warp_(warp) {
+LayoutLookup::LayoutLookup(const lm::scene::Scene& mesh, const std::string& path, std::vector<PageSampling> pages)
+    : surface_(receiver_surface(mesh, path, /*with_uvs=*/true)), pages_(std::move(pages)) {
   if (surface_.triangle_count() == 0) throw Error(path, "no receiver triangles to look the lightmap up on");
+  if (int(pages_.size()) != mesh.atlas.pages) {
+    throw Error(path, "the atlas has " + std::to_string(mesh.atlas.pages) + " lightmap pages, " +
+                          std::to_string(pages_.size()) + " given to look up");
+  }
+  for (const lm::scene::Mesh& part : mesh.meshes) mesh_page_.push_back(part.lightmap_page);
   closest_ = std::make_unique<ClosestPointSearch>(surface_);
 }
 
@@ -52,15 +57,17 @@ LayoutPoint LayoutLookup::locate(const SurfacePoint& point) const {
   LayoutPoint out;
   out.triangle = hit.triangle;
   out.distance = hit.distance;
+  out.page = mesh_page_[std::size_t(surface_.mesh[std::size_t(hit.triangle)])];
   out.uv = surface_.uv(hit.triangle, hit.b1, hit.b2);
+  const PageSampling& page = pages_[std::size_t(out.page)];
   const Eigen::Vector3i& f = surface_.F[std::size_t(hit.triangle)];
   out.texel_density = texel_density(surface_.UV[std::size_t(f[0])], surface_.UV[std::size_t(f[1])],
                                     surface_.UV[std::size_t(f[2])], surface_.area[std::size_t(hit.triangle)],
-                                    width_, height_);
-  if (warp_) {
+                                    page.width, page.height);
+  if (page.warp) {
     // The warp enlarges areas around the point by its Jacobian's determinant.
-    out.texel_density *= warp_->jacobian(out.uv).determinant();
-    out.uv = warp_->map(out.uv);
+    out.texel_density *= page.warp->jacobian(out.uv).determinant();
+    out.uv = page.warp->map(out.uv);
   }
   return out;
 }

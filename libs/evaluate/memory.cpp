@@ -4,10 +4,12 @@
 
 namespace lm::evaluate {
 
-LayoutMemory layout_memory(const scene::Scene& mesh, int width, int height, const warp::WarpGrid* warp) {
+LayoutMemory layout_memory(const scene::Scene& mesh, const std::vector<PageSampling>& pages) {
   LayoutMemory m;
-  m.texels = std::size_t(width) * std::size_t(height);
-  m.warp_nodes = warp ? std::size_t(warp->width + 1) * std::size_t(warp->height + 1) : 0;
+  for (const PageSampling& page : pages) {
+    m.texels += std::size_t(page.width) * std::size_t(page.height);
+    if (page.warp) m.warp_nodes += std::size_t(page.warp->width + 1) * std::size_t(page.warp->height + 1);
+  }
   for (const scene::Mesh& part : mesh.meshes) {
     m.vertices += std::size_t(part.vertex_count());
     m.indices += 3 * std::size_t(part.triangle_count());

@@ -5,9 +5,10 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
+#include "evaluate/lookup.h"
 #include "scene/scene.h"
-#include "warp/warp_grid.h"
 
 namespace lm::evaluate {
 
@@ -18,16 +19,16 @@ inline constexpr std::size_t kWarpNodeBytes = 4, kIndexBytes = 4;
 
 /// What one layout holds.
 struct LayoutMemory {
-  std::size_t texels = 0;         ///< lightmap texels
-  std::size_t warp_nodes = 0;     ///< warp map nodes, 0 without one
+  std::size_t texels = 0;         ///< lightmap texels, every page's
+  std::size_t warp_nodes = 0;     ///< warp map nodes, every page's, 0 without one
   std::size_t vertices = 0;       ///< every mesh's
   std::size_t indices = 0;        ///< every mesh's, 3 a triangle
   std::size_t vertex_bytes = 0;   ///< Σ vertices × their stride (scene::vertex_stride_bytes)
 };
 
-/// The memory of `mesh`'s layout with a `width` × `height` lightmap, read
-/// through `warp` when there is one.
-LayoutMemory layout_memory(const scene::Scene& mesh, int width, int height, const warp::WarpGrid* warp);
+/// The memory of `mesh`'s layout with its lightmap pages, each of its size
+/// and read through its warp map when it has one.
+LayoutMemory layout_memory(const scene::Scene& mesh, const std::vector<PageSampling>& pages);
 
 /// Bytes of `layout` at `texel_bytes` a texel: its texels and warp nodes,
 /// and the vertices and indices it holds beyond `standard` (none when it

@@ -1,5 +1,6 @@
 #include "evaluate/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -47,6 +48,26 @@ nlohmann::json texel_json(const TexelRead& t) {
   return {{"x", t.x}, {"y", t.y}, {"weight", t.weight}, {"coverage", finite(t.coverage)}, {"value", t.value.mean()}};
 }
 
+std::string size_text(const PageSize& size) { return std::to_string(size.width) + "x" + std::to_string(size.height); }
+
+// "256x256 texels", or with pages "4 pages of 256x256 texels" (each size when they differ).
+std::string pages_text(const LayoutResult& layout) {
+  const std::vector<PageSize>& sizes = layout.page_sizes;
+  if (sizes.size() == 1) return size_text(sizes[0]) + " texels";
+  const bool same = std::all_of(sizes.begin(), sizes.end(), [&](const PageSize& s) {
+    return s.width == sizes[0].width && s.height == sizes[0].height;
+  });
+  std::string text = std::to_string(sizes.size()) + " pages of " + size_text(sizes[0]);
+  for (std::size_t k = 1; k < sizes.size() && !same; ++k) text += ", " + size_text(sizes[k]);
+  return text + " texels";
+}
+
+std::string joined(const std::vector<std::string>& paths) {
+  std::string text;
+  for (const std::string& path : paths) text += (text.empty() ? "" : ", ") + path;
+  return text;
+}
+
 nlohmann::json worst_json(const Evaluation& ev, const LayoutResult& layout) {
   nlohmann::json worst = nlohmann::json::array();
   for (const WorstPoint& w : layout.worst) {
@@ -54,7 +75,7 @@ nlohmann::json worst_json(const Evaluation& ev, const LayoutResult& layout) {
     const Vector3d& p = ev.points[i].position;
     nlohmann::json texels = nlohmann::json::array();
     for (const TexelRead& t : w.texels) texels.push_back(texel_json(t));
-    worst.push_back({{"point", w.point},
+    nlohmann::json entry = {{"point", w.point},
                      {"position", {p.x(), p.y(), p.z()}},
                      {"transition", bool(ev.is_transition[i])},
                      {"reference", ev.reference[i].mean()},
@@ -62,7 +83,9 @@ nlohmann::json worst_json(const Evaluation& ev, const LayoutResult& layout) {
                      {"error", w.error},
                      {"triangle", w.located.triangle},
                      {"uv", {w.located.uv.x(), w.located.uv.y()}},
-                     {"texels", texels}});
+                     {"texels", texels}};
+    if (layout.page_sizes.size() > 1) entry["page"] = w.located.page;
+    worst.push_back(entry);
   }
   return worst;
 }
@@ -93,8 +116,8 @@ std::string format_table(const Evaluation& ev) {
                     " samples per emitter triangle, seed " + std::to_string(ev.options.reference.seed) + "\n";
   for (const LayoutResult& layout : ev.layouts) {
     out += "\nlayout " + layout.mesh_path +
-           (layout.has_errors ? " with " + layout.lightmap_path : std::string(" (texel density only)")) + ", " +
-           std::to_string(layout.width) + "x" + std::to_string(layout.height) + " texels\n";
+           (layout.has_errors ? " with " + joined(layout.lightmap_paths) : std::string(" (texel density only)")) +
+           ", " + pages_text(layout) + "\n";
     char header[256];
     std::snprintf(header, sizeof header, "  %-12s %8s %12s %10s %12s %12s %12s %12s\n", "", "points", "RMSE lx",
                   "rel RMSE", "mean|e| lx", "p99 lx", "mean E lx", "texels/m2");
@@ -131,9 +154,16 @@ std::string format_json(const Evaluation& ev) {
   for (const LayoutResult& layout : ev.layouts) {
     nlohmann::json l;
     l["mesh"] = layout.mesh_path;
-    l["lightmap"] = layout.has_errors ? nlohmann::json(layout.lightmap_path) : nlohmann::json(nullptr);
-    l["width"] = layout.width;
-    l["height"] = layout.height;
+    l["lightmap"] = layout.has_errors ? nlohmann::json(layout.lightmap_paths[0]) : nlohmann::json(nullptr);
+    l["width"] = layout.page_sizes[0].width;
+    l["height"] = layout.page_sizes[0].height;
+    if (layout.page_sizes.size() > 1) {
+      l["pages"] = layout.page_sizes.size();
+      l["lightmaps"] = layout.has_errors ? nlohmann::json(layout.lightmap_paths) : nlohmann::json(nullptr);
+      nlohmann::json sizes = nlohmann::json::array();
+      for (const PageSize& size : layout.page_sizes) sizes.push_back({size.width, size.height});
+      l["page_sizes"] = sizes;
+    }
     if (layout.has_errors) {
       l["all"] = stats_json(layout.all);
       l["transition"] = stats_json(layout.transition);

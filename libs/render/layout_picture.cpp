@@ -79,7 +79,7 @@ Image layout_picture(const scene::Scene& scene, const warp::WarpGrid* warp, cons
   Image picture(options.size, options.size, {"R", "G", "B"});
   std::uint64_t chart_base = 0;
   for (const scene::Mesh& mesh : scene.meshes) {
-    if (!scene.is_receiver(mesh) || !mesh.has_lightmap_uvs()) continue;
+    if (!scene.is_in_lightmap(mesh)) continue;
     // glTF's split copies of a vertex belong to one chart.
     const std::vector<int> charts = check::connected_charts(check::welded_faces(mesh.F, mesh.UV1, mesh.V), mesh.V.rows());
     for (Eigen::Index t = 0; t < mesh.F.rows(); ++t) {

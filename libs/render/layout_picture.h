@@ -17,8 +17,9 @@ struct LayoutPictureOptions {
   const warp::WarpGrid* through = nullptr;
 };
 
-/// The charts of every receiver's TEXCOORD_1 in [0, 1]² (v down, as stored),
-/// through options.through when set, and, when `warp` is given, its grid lines.
+/// The charts of every receiver's TEXCOORD_1 on lightmap page `scene.page`
+/// (scene::select_page) in [0, 1]² (v down, as stored), through
+/// options.through when set, and, when `warp` is given, its grid lines.
 Image layout_picture(const scene::Scene& scene, const warp::WarpGrid* warp, const LayoutPictureOptions& options = {});
 
 }  // namespace lm::render

@@ -36,15 +36,40 @@ trace::Hit visible_hit(const RenderScene& scene, trace::Ray ray) {
   return {};
 }
 
-Eigen::Vector3d shade(const RenderScene& scene, const trace::Hit& hit, const Image& lightmap, const int rgb[3],
+// A lightmap page with its R, G, B channel indices.
+struct PageReader {
+  const Image* lightmap;
+  const warp::WarpGrid* warp;
+  int rgb[3];
+};
+
+std::vector<PageReader> page_readers(const RenderScene& scene, const std::vector<LightmapPage>& pages) {
+  if (int(pages.size()) != scene.pages) {
+    throw Error("the atlas has " + std::to_string(scene.pages) + " lightmap pages, " + std::to_string(pages.size()) +
+                " lightmaps given");
+  }
+  std::vector<PageReader> readers;
+  for (const LightmapPage& page : pages) {
+    const Image& lightmap = *page.lightmap;
+    PageReader reader{&lightmap, page.warp, {lightmap.channel_index("R"), lightmap.channel_index("G"),
+                                             lightmap.channel_index("B")}};
+    if (reader.rgb[0] < 0 || reader.rgb[1] < 0 || reader.rgb[2] < 0) throw Error("lightmap has no R, G, B channels");
+    readers.push_back(reader);
+  }
+  return readers;
+}
+
+Eigen::Vector3d shade(const RenderScene& scene, const trace::Hit& hit, const std::vector<PageReader>& pages,
                       const RenderOptions& options) {
   const auto mesh = std::size_t(scene.triangles.mesh[std::size_t(hit.primitive)]);
   if (scene.emission[mesh].maxCoeff() > 0.0) return scene.emission[mesh];
   if (!scene.lightmapped[mesh]) return Eigen::Vector3d::Zero();
+  const PageReader& page = pages[std::size_t(scene.page[mesh])];
+  const Image& lightmap = *page.lightmap;
   const Eigen::Vector2d uv1 = scene.triangles.uv(hit.primitive, hit.u, hit.v);
-  const Eigen::Vector2d uv = options.warp ? options.warp->map(uv1) : uv1;
+  const Eigen::Vector2d uv = page.warp ? page.warp->map(uv1) : uv1;
   Eigen::Vector3d irradiance;
-  for (int c = 0; c < 3; ++c) irradiance[c] = bilinear(lightmap, rgb[c], uv.x(), uv.y());
+  for (int c = 0; c < 3; ++c) irradiance[c] = bilinear(lightmap, page.rgb[c], uv.x(), uv.y());
   const Eigen::Vector3d albedo = scene.albedo.at(scene.triangles, hit.primitive, hit.u, hit.v);
   Eigen::Vector3d radiance = albedo.cwiseProduct(irradiance) / M_PI;
   if (options.texel_grid && texel_border_distance(uv, lightmap) < 0.06) radiance *= 0.25;
@@ -63,14 +88,15 @@ RenderScene prepare_render(const scene::Scene& scene) {
     out.emission.push_back(material.is_emitter() ? material.emission : Eigen::Vector3d::Zero());
     out.double_sided.push_back(material.double_sided);
     out.lightmapped.push_back(scene.is_receiver(mesh) && mesh.has_lightmap_uvs());
+    out.page.push_back(mesh.lightmap_page);
   }
+  out.pages = scene.atlas.pages;
   return out;
 }
 
-Image render_radiance(const RenderScene& scene, const Image& lightmap, const Camera& camera,
+Image render_radiance(const RenderScene& scene, const std::vector<LightmapPage>& pages, const Camera& camera,
                       const RenderOptions& options) {
-  const int rgb[3] = {lightmap.channel_index("R"), lightmap.channel_index("G"), lightmap.channel_index("B")};
-  if (rgb[0] < 0 || rgb[1] < 0 || rgb[2] < 0) throw Error("lightmap has no R, G, B channels");
+  const std::vector<PageReader> readers = page_readers(scene, pages);
   Image image(camera.width, camera.height, {"R", "G", "B"});
   const int n = std::max(1, options.samples_per_side);
   tbb::parallel_for(tbb::blocked_range<int>(0, camera.height), [&](const tbb::blocked_range<int>& rows) {
@@ -83,7 +109,7 @@ Image render_radiance(const RenderScene& scene, const Image& lightmap, const Cam
             ray.origin = camera.eye;
             ray.direction = primary_direction(camera, x + (sx + 0.5) / n, y + (sy + 0.5) / n);
             const trace::Hit hit = visible_hit(scene, ray);
-            if (hit.found) sum += shade(scene, hit, lightmap, rgb, options);
+            if (hit.found) sum += shade(scene, hit, readers, options);
           }
         for (int c = 0; c < 3; ++c) image.at(c, x, y) = float(sum[c] / (n * n));
       }

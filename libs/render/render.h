@@ -22,6 +22,11 @@ namespace lm::render {
 struct RenderOptions {
   bool texel_grid = false;    ///< darken texel borders, to show where texels lie on the surface
   int samples_per_side = 2;   ///< stratified primary rays per pixel side
+};
+
+/// One lightmap page as a shader reads it.
+struct LightmapPage {
+  const Image* lightmap = nullptr;  ///< R, G, B irradiance, lux
   /// The warp map the lightmap is read through (uv_lm = warp(uv1), bilinear
   /// in its cell, as docs/conventions.md's shader does); null: none.
   const warp::WarpGrid* warp = nullptr;
@@ -36,17 +41,20 @@ struct RenderScene {
   std::vector<Eigen::Vector3d> emission;  ///< by scene mesh: an emitter's radiance (nits), else zero
   std::vector<char> double_sided;         ///< by scene mesh: seen from behind too
   std::vector<char> lightmapped;          ///< by scene mesh: a receiver with TEXCOORD_1
+  std::vector<int> page;                  ///< by scene mesh: its lightmap page
+  int pages = 1;                          ///< the atlas's lightmap pages
 };
 
 /// Flattens `scene` for render_radiance().
 RenderScene prepare_render(const scene::Scene& scene);
 
 /// Linear radiance (R, G, B in nits) of `scene` seen by `camera`, each
-/// receiver lit by `lightmap` (R, G, B irradiance in lux) through its
-/// TEXCOORD_1 (through options.warp); emitters show their own radiance, the
-/// background is black.
-/// Throws lm::Error when the lightmap lacks R, G or B.
-Image render_radiance(const RenderScene& scene, const Image& lightmap, const Camera& camera,
+/// receiver lit by the lightmap of its page (`pages`, one per page of the
+/// atlas, in page order) through its TEXCOORD_1 (and the page's warp map);
+/// emitters show their own radiance, the background is black.
+/// Throws lm::Error when a lightmap lacks R, G or B or `pages` does not hold
+/// one entry per page.
+Image render_radiance(const RenderScene& scene, const std::vector<LightmapPage>& pages, const Camera& camera,
                       const RenderOptions& options = {});
 
 /// The scale that maps the 99th percentile of luminance to 0.9, times 2^ev

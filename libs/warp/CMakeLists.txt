@@ -1,4 +1,4 @@
-add_library(lm_warp warp_grid.cpp warp_inverse.cpp warped_padding.cpp image_cover.cpp damping.cpp)
+add_library(lm_warp warp_grid.cpp lightmap_pages.cpp warp_inverse.cpp warped_padding.cpp image_cover.cpp damping.cpp)
 add_library(lm::warp ALIAS lm_warp)
 target_link_libraries(lm_warp PUBLIC lm::core lm::check Eigen3::Eigen PRIVATE lm::exr CGAL::CGAL TBB::tbb lm_warnings)
 

@@ -4,55 +4,66 @@
 // density of the layout there and, for a second layout, the ratios
 // (docs/evaluate.md).
 #include <cstdio>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "cli/page_files.h"
 #include "cli/run_tool.h"
 #include "core/atomic_write.h"
 #include "core/error.h"
 #include "evaluate/evaluate.h"
 #include "evaluate/report.h"
-#include "exr/exr_io.h"
 #include "scene/scene_io.h"
-#include "warp/warp_grid.h"
+#include "warp/lightmap_pages.h"
 
 namespace {
 
 struct Args {
-  std::string scene, mesh, lightmap, json, csv, warp, compare_warp;
-  std::vector<std::string> compare;
+  std::string scene, mesh, json, csv;
+  std::vector<std::string> lightmaps, warps;  ///< one per page of the layout
+  std::vector<std::string> compare;           ///< MESH [LIGHTMAP...]
+  std::vector<std::string> compare_warps;
   lm::evaluate::EvaluateOptions options;
 };
 
-// A layout read from disk: its mesh and, when given, its lightmap.
+// A layout read from disk: its mesh and, when given, a lightmap (and warp map) per page.
 struct LoadedLayout {
+  std::string mesh_path;
   lm::scene::Scene mesh;
-  lm::exr::ExrFile lightmap;
-  bool has_lightmap = false;
-  std::optional<lm::warp::WarpGrid> warp;
+  std::vector<lm::warp::LightmapPageFile> pages;  ///< empty: density only
 };
 
-// The warp map at `path` (none when empty), for the layout's lightmap.
-std::optional<lm::warp::WarpGrid> read_layout_warp(const std::string& path, const LoadedLayout& layout) {
-  if (path.empty()) return std::nullopt;
-  if (!layout.has_lightmap) throw lm::Error(path, "a warp map needs the lightmap it is read with");
-  return lm::warp::read_warp(path, layout.lightmap.image.width, layout.lightmap.image.height);
+// The layout at `mesh_path` with one lightmap (and warp map, if any) per page,
+// `lightmap_option` naming where the lightmaps were given.
+LoadedLayout load_layout(const std::string& mesh_path, const std::vector<std::string>& lightmap_paths,
+                         const std::vector<std::string>& warp_paths, const std::string& lightmap_option) {
+  LoadedLayout layout{mesh_path, lm::scene::read_scene(mesh_path), {}};
+  if (lightmap_paths.empty()) return layout;
+  lm::cli::require_file_per_page(mesh_path, layout.mesh.atlas.pages, lightmap_option, lightmap_paths.size());
+  layout.pages = lm::warp::read_lightmap_pages(lightmap_paths, warp_paths);
+  return layout;
 }
 
-lm::evaluate::LayoutInput input_of(const LoadedLayout& loaded, const std::string& mesh_path,
-                                   const std::string& lightmap_path, int width, int height) {
-  lm::evaluate::LayoutInput in;
-  in.mesh = &loaded.mesh;
-  in.mesh_path = mesh_path;
-  in.lightmap = loaded.has_lightmap ? &loaded.lightmap.image : nullptr;
-  in.lightmap_path = lightmap_path;
-  in.width = loaded.has_lightmap ? loaded.lightmap.image.width : width;
-  in.height = loaded.has_lightmap ? loaded.lightmap.image.height : height;
-  in.warp = loaded.warp ? &*loaded.warp : nullptr;
+// The layout's pages; without lightmaps, each `size` texels for the density.
+lm::evaluate::LayoutInput input_of(const LoadedLayout& layout, const lm::evaluate::PageSize& size) {
+  lm::evaluate::LayoutInput in{&layout.mesh, layout.mesh_path, {}};
+  in.pages.assign(std::size_t(layout.mesh.atlas.pages), {nullptr, "", {size.width, size.height, nullptr}});
+  for (std::size_t k = 0; k < layout.pages.size(); ++k) {
+    const lm::warp::LightmapPageFile& page = layout.pages[k];
+    in.pages[k] = {&page.lightmap, page.path,
+                   {page.lightmap.width, page.lightmap.height, page.warp ? &*page.warp : nullptr}};
+  }
   return in;
+}
+
+// Counts the command line alone shows are wrong (exit 2): a warp map per lightmap, or none.
+void check_file_counts(const Args& args) {
+  lm::cli::require_file_count("--warp", args.warps.size(), args.lightmaps.size(), "lightmaps", /*optional=*/true);
+  const std::size_t compare_lightmaps = args.compare.empty() ? 0 : args.compare.size() - 1;
+  lm::cli::require_file_count("--compare-warp", args.compare_warps.size(), compare_lightmaps, "--compare lightmaps",
+                              /*optional=*/true);
 }
 
 void warn_far_points(const lm::evaluate::Evaluation& ev) {
@@ -67,27 +78,18 @@ void warn_far_points(const lm::evaluate::Evaluation& ev) {
 
 void run_evaluate(const Args& args) {
   const lm::scene::Scene scene = lm::scene::read_scene(args.scene);
-  LoadedLayout main;
-  main.mesh = lm::scene::read_scene(args.mesh);
-  main.lightmap = lm::exr::read_exr(args.lightmap);
-  main.has_lightmap = true;
-  lm::exr::require_channels(args.lightmap, main.lightmap.image, {"R", "G", "B"});
-  main.warp = read_layout_warp(args.warp, main);
-  std::vector<lm::evaluate::LayoutInput> inputs{input_of(main, args.mesh, args.lightmap, 0, 0)};
+  const LoadedLayout main = load_layout(args.mesh, args.lightmaps, args.warps, "lightmap");
+  std::vector<lm::evaluate::LayoutInput> inputs{input_of(main, {})};
 
   LoadedLayout other;
   if (!args.compare.empty()) {
-    other.mesh = lm::scene::read_scene(args.compare[0]);
-    if (args.compare.size() > 1) {
-      other.lightmap = lm::exr::read_exr(args.compare[1]);
-      other.has_lightmap = true;
-      lm::exr::require_channels(args.compare[1], other.lightmap.image, {"R", "G", "B"});
-    }
-    other.warp = read_layout_warp(args.compare_warp, other);
-    // Without its lightmap, a layout's density is taken at its recorded atlas size (else the first map's).
+    other = load_layout(args.compare[0], {args.compare.begin() + 1, args.compare.end()}, args.compare_warps,
+                        "--compare");
+    // Without its lightmaps, a layout's density is taken at its recorded atlas size (else the first map's).
     const int size = other.mesh.atlas.resolution;
-    inputs.push_back(input_of(other, args.compare[0], args.compare.size() > 1 ? args.compare[1] : "",
-                              size > 0 ? size : inputs[0].width, size > 0 ? size : inputs[0].height));
+    const lm::Image& first = main.pages[0].lightmap;
+    inputs.push_back(input_of(other, size > 0 ? lm::evaluate::PageSize{size, size}
+                                              : lm::evaluate::PageSize{first.width, first.height}));
   }
   if (scene.lights.empty() && lm::evaluate::area_lights(scene).empty()) {
     lm::cli::warn(args.scene + ": the scene has no lights; the reference irradiance is 0 everywhere");
@@ -112,7 +114,9 @@ int main(int argc, char** argv) {
   app.add_option("scene", args.scene, "The scene (.gltf/.glb): receivers, lights, occluders")->required();
   app.add_option("mesh", args.mesh, "The layout: the scene's receivers with lightmap UVs (TEXCOORD_1)")
       ->required();
-  app.add_option("lightmap", args.lightmap, "The lightmap EXR baked on that layout (R, G, B in lux)")->required();
+  app.add_option("lightmap", args.lightmaps,
+                 "The lightmap EXRs baked on that layout (R, G, B in lux), one per lightmap page in page order")
+      ->required();
   app.add_option("--points", args.options.points, "N: points spread by area over the scene's receivers")
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
@@ -134,10 +138,16 @@ int main(int argc, char** argv) {
   app.add_option("--json", args.json, "Also write the results as JSON to FILE ('-' = standard output)");
   app.add_option("--csv", args.csv, "Write one row per point (position, reference, values, errors, densities) "
                                      "to FILE ('-' = standard output)");
-  app.add_option("--warp", args.warp, "The warp map the lightmap is read through (relax's EXR), as a shader does");
-  app.add_option("--compare-warp", args.compare_warp, "The warp map of the --compare layout's lightmap");
+  app.add_option("--warp", args.warps,
+                 "The warp map the lightmap is read through (relax's EXR), as a shader does; repeated, one per page")
+      ->allow_extra_args(false);
+  app.add_option("--compare-warp", args.compare_warps,
+                 "The warp map of the --compare layout's lightmap; repeated, one per page")
+      ->allow_extra_args(false);
   app.add_option("--compare,--compare-layout", args.compare,
-                 "A second layout MESH [LIGHTMAP]: its errors and density, and first / second ratios")
-      ->expected(1, 2);
+                 "A second layout MESH [LIGHTMAP...]: its errors and density, and first / second ratios; its "
+                 "lightmaps one per page, or none for its density alone")
+      ->expected(1, 1 + lm::scene::kMaxLightmapPages);
+  app.callback([&] { check_file_counts(args); });
   return lm::cli::run_tool(app, argc, argv, [&] { run_evaluate(args); });
 }
