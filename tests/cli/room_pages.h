@@ -1,11 +1,16 @@
 // A real multi-page atlas for the tests of the tools that see the whole
 // scene at once: scenes/real/room.glb unwrapped at 16 texels per metre into
-// 256² pages (four of them), each page baked by `bake --page K`. Built once
-// per test executable, in a folder of its own.
+// 256² pages (four of them), each page baked by `bake --page K`. Made once
+// for all the processes of a test executable, in a folder of its own.
 #pragma once
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -22,28 +27,55 @@ struct RoomPages {
   int pages = 0;
 };
 
-/// The room's pages, made in scratch_root()/`folder` on the first call (a
-/// failed tool fails the test that asked).
+// Whether the room at `made` was completed after the tools and the scene it comes from last changed.
+inline bool is_current(const RoomPages& made, const std::filesystem::path& stamp) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(stamp)) return false;
+  const auto made_at = fs::last_write_time(stamp);
+  for (const fs::path& input : {fs::path(tool_path("unwrap")), fs::path(tool_path("bake")),
+                                fs::path(std::string(LM_SOURCE_DIR) + "/scenes/real/room.glb")})
+    if (fs::last_write_time(input) > made_at) return false;
+  return fs::exists(made.atlas);
+}
+
+/// The room's pages in scratch_root()/`folder`, made there unless a run of
+/// the current tools made them already. ctest runs each test of an
+/// executable in a process of its own, several at once: a file lock lets
+/// one of them make the room while the others wait. A failed tool fails
+/// the test that asked.
 inline const RoomPages& room_pages(const std::string& folder) {
+  namespace fs = std::filesystem;
   static RoomPages room;
   if (room.pages > 0) return room;
   RoomPages made;
   made.dir = scratch_root() / folder;
-  std::filesystem::remove_all(made.dir);
-  std::filesystem::create_directories(made.dir);
   made.atlas = made.dir / "atlas.glb";
   made.report = made.dir / "atlas-report.json";
-  const ToolRun unwrap = run("unwrap", std::string(LM_SOURCE_DIR) + "/scenes/real/room.glb -o " + made.atlas.string() +
-                                           " --resolution 256 --texels-per-unit 16 --report " + made.report.string() +
-                                           " --quiet");
-  EXPECT_EQ(unwrap.exit_code, 0) << unwrap.err;
   made.pages = 4;  // unwrap's warning says so; the tests check the atlas records it
-  for (int k = 0; k < made.pages; ++k) {
-    made.lightmaps.push_back(made.dir / ("page" + std::to_string(k) + ".exr"));
-    const ToolRun bake = run("bake", made.atlas.string() + " --page " + std::to_string(k) + " --samples 4 -o " +
-                                         made.lightmaps.back().string() + " --quiet");
-    EXPECT_EQ(bake.exit_code, 0) << bake.err;
+  for (int k = 0; k < made.pages; ++k) made.lightmaps.push_back(made.dir / ("page" + std::to_string(k) + ".exr"));
+  fs::create_directories(scratch_root());
+  const fs::path stamp = scratch_root() / (folder + ".done");
+  const int lock = ::open((scratch_root() / (folder + ".lock")).c_str(), O_CREAT | O_RDWR, 0644);
+  ::flock(lock, LOCK_EX);
+  if (!is_current(made, stamp)) {
+    fs::remove(stamp);
+    fs::remove_all(made.dir);
+    fs::create_directories(made.dir);
+    const ToolRun unwrap = run("unwrap", std::string(LM_SOURCE_DIR) + "/scenes/real/room.glb -o " + made.atlas.string() +
+                                             " --resolution 256 --texels-per-unit 16 --report " + made.report.string() +
+                                             " --quiet");
+    bool ok = unwrap.exit_code == 0;
+    EXPECT_TRUE(ok) << unwrap.err;
+    for (int k = 0; k < made.pages && ok; ++k) {
+      const ToolRun bake = run("bake", made.atlas.string() + " --page " + std::to_string(k) + " --samples 4 -o " +
+                                           made.lightmaps[std::size_t(k)].string() + " --quiet");
+      ok = bake.exit_code == 0;
+      EXPECT_TRUE(ok) << bake.err;
+    }
+    if (ok) std::ofstream(stamp) << "made\n";
   }
+  ::flock(lock, LOCK_UN);
+  ::close(lock);
   room = made;
   return room;
 }
