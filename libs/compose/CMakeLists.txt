@@ -1,5 +1,5 @@
 add_library(lm_compose expression.cpp layers.cpp dilate.cpp smooth.cpp seams.cpp preview.cpp engine_lightmap.cpp
-  engine_scene.cpp)
+  engine_scene.cpp written_files.cpp)
 add_library(lm::compose ALIAS lm_compose)
 target_link_libraries(lm_compose PUBLIC lm::core lm::scene lm::warp Eigen3::Eigen PRIVATE lm::exr TBB::tbb lm_warnings)
 

@@ -1,7 +1,8 @@
 // What `compose --scene-out` gives engines (docs/compose.md "What engines
 // read"): the lightmap as an 8-bit PNG whose value times an intensity is the
 // irradiance, and a material on every receiver to carry the lightmap
-// reference (the warp map's 16-bit PNG: warp::warp_png_image).
+// reference, one material per page (the warp map's 16-bit PNG:
+// warp::warp_png_image).
 #pragma once
 
 #include <string>
@@ -25,5 +26,12 @@ EngineImage engine_image(const Image& lightmap);
 /// gives) on every receiver that has none: a lightmap reference lives on a
 /// material. Returns how many meshes got it.
 int give_receivers_materials(scene::Scene& scene);
+
+/// `scene` with one material per lightmap page (a glTF material carries one
+/// lightmap): a material on receivers of several pages stays with the lowest
+/// page, and each other page gets a copy (Material::copy_of, so a glTF
+/// material keeps its JSON) that its receivers take. Returns how many copies
+/// it made. Call after give_receivers_materials.
+int give_pages_own_materials(scene::Scene& scene);
 
 }  // namespace lm::compose

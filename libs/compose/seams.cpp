@@ -160,7 +160,7 @@ std::vector<SeamEdge> find_seams(const scene::Scene& scene, const SeamSearch& se
   VertexCloud cloud;
   std::vector<std::array<std::size_t, 3>> triangles;
   for (const scene::Mesh& mesh : scene.meshes) {
-    if (!mesh.has_lightmap_uvs() || !scene.is_receiver(mesh)) continue;
+    if (!scene.is_in_lightmap(mesh)) continue;
     const std::size_t base = cloud.position.size();
     const scene::MatrixX3d world = scene::world_positions(mesh);
     for (Eigen::Index v = 0; v < world.rows(); ++v) {

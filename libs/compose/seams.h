@@ -50,8 +50,8 @@ struct SeamSearch {
 /// Whether `search` blends `seam` (its crease is not sharper than asked).
 bool is_blended(const SeamEdge& seam, const SeamSearch& search);
 
-/// The seams of the receivers of `scene` (meshes with lightmap UVs) that
-/// `search` blends. Only edges shared by exactly two triangles are paired
+/// The seams of the receivers on `scene.page` (Scene::is_in_lightmap: two
+/// pages are two images, so no seam joins them) that `search` blends. Only edges shared by exactly two triangles are paired
 /// (non-manifold edges are skipped). Sorted, so the order depends on the
 /// scene only.
 std::vector<SeamEdge> find_seams(const scene::Scene& scene, const SeamSearch& search = {});

@@ -42,24 +42,32 @@ Json material_json(const Material& m) {
   return out;
 }
 
+// The material's JSON as read, with what a tool changed written over it.
+void write_changes(Json& out, const Material& m, const Material& before) {
+  if (m.albedo != before.albedo) {
+    Json& factor = out["pbrMetallicRoughness"]["baseColorFactor"];
+    const double alpha = factor.is_array() && factor.size() == 4 ? factor[3].get<double>() : 1.0;
+    factor = {m.albedo[0], m.albedo[1], m.albedo[2], alpha};
+  }
+  if (m.emission != before.emission) set_emission(out, m.emission);
+  if (m.double_sided != before.double_sided) out["doubleSided"] = m.double_sided;
+}
+
 void write_materials(Json& j, const Scene& scene, const std::vector<Material>& read) {
   Json& materials = j["materials"];
   if (!materials.is_array()) materials = Json::array();
+  const Json as_read = materials;
+  const auto is_read = [&](int i) { return i >= 0 && size_t(i) < read.size() && size_t(i) < as_read.size(); };
   for (size_t i = 0; i < scene.materials.size(); ++i) {
     const Material& m = scene.materials[i];
-    if (i >= read.size() || i >= materials.size()) {
+    if (is_read(int(i))) {
+      write_changes(materials[i], m, read[i]);
+    } else if (is_read(m.copy_of)) {
+      materials.push_back(as_read[size_t(m.copy_of)]);
+      write_changes(materials.back(), m, read[size_t(m.copy_of)]);
+    } else {
       materials.push_back(material_json(m));
-      continue;
     }
-    const Material& before = read[i];
-    Json& out = materials[i];
-    if (m.albedo != before.albedo) {
-      Json& factor = out["pbrMetallicRoughness"]["baseColorFactor"];
-      const double alpha = factor.is_array() && factor.size() == 4 ? factor[3].get<double>() : 1.0;
-      factor = {m.albedo[0], m.albedo[1], m.albedo[2], alpha};
-    }
-    if (m.emission != before.emission) set_emission(out, m.emission);
-    if (m.double_sided != before.double_sided) out["doubleSided"] = m.double_sided;
   }
   if (materials.empty()) j.erase("materials");
   for (const Json& m : j.value("materials", Json::array()))
@@ -126,7 +134,7 @@ std::string document_bytes(const Scene& scene, bool binary, const std::string& o
   write_materials(j, scene, scene.gltf ? scene.gltf->read_materials : std::vector<Material>{});
   write_new_lights(j, scene, scene.gltf ? scene.gltf->read_light_count : 0);
   write_atlas(j, scene);
-  if (scene.engine_lightmap) write_engine_lightmap(j, buffer, scene, binary);
+  if (!scene.engine_lightmaps.empty()) write_engine_lightmaps(j, buffer, scene, binary);
   write_buffer(j, buffer, binary);
   const std::string json = j.dump(binary ? -1 : 2);
   return binary ? glb_container(json, buffer.bytes) : json + "\n";

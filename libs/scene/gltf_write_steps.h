@@ -15,11 +15,14 @@ namespace lm::scene {
 /// buffers as read (`in_buffers`) into `buffer`.
 void write_meshes(Json& j, GltfBuffer& buffer, const Scene& scene, const std::vector<std::string>& in_buffers);
 
-/// References scene.engine_lightmap from every material of a mesh in the
-/// lightmap (MOZ_lightmap, FB_materials_lightmap; ADLM_lightmap_warp for a
-/// warp layout) and records the warp in asset.extras.lightmap.warp. The
-/// images are embedded in `buffer` when `binary`, else referenced by URI.
-void write_engine_lightmap(Json& j, GltfBuffer& buffer, const Scene& scene, bool binary);
+/// References each page's scene.engine_lightmaps entry from every material
+/// of a mesh on that page (MOZ_lightmap, FB_materials_lightmap;
+/// ADLM_lightmap_warp for a warp layout) and records the page's files in
+/// asset.extras.lightmap (image, preview, warp: at its top for one page, in
+/// page_files[page] for several). The images are embedded in `buffer` when
+/// `binary`, else referenced by URI. Throws lm::Error when the count is not
+/// the atlas's pages or a material is on two pages.
+void write_engine_lightmaps(Json& j, GltfBuffer& buffer, const Scene& scene, bool binary);
 
 /// Appends `node` to the nodes and to the roots of the default scene; returns its index.
 int add_root_node(Json& j, Json node);

@@ -43,7 +43,7 @@ Scene lightmapped_scene() {
   EngineLightmap lightmap;
   lightmap.png = {"out lightmap.png", exr::png_bytes("lightmap", texels)};
   lightmap.intensity = 40.0;
-  scene.engine_lightmap = lightmap;
+  scene.engine_lightmaps = {lightmap};
   return scene;
 }
 
@@ -74,7 +74,7 @@ TEST(GltfWrite, MeshWithOnlyLightmapUvsGetsThemAsTexcoord0Too) {
   const lm::testing::ScratchDir dir;
   const std::string path = (dir / "atlas.gltf").string();
   Scene scene = lightmapped_scene();
-  scene.engine_lightmap.reset();
+  scene.engine_lightmaps.clear();
   scene.meshes[0].UV0 = MatrixX2d::Constant(4, 2, 0.5);  // has its own material UVs: kept
   write_scene(path, scene);
   tinygltf::Model model;
@@ -132,7 +132,7 @@ TEST(GltfWrite, GlbCarriesTheLightmapImageInItsBinChunk) {
   EXPECT_EQ(image["mimeType"], "image/png");
   const Json& view = j["bufferViews"][image["bufferView"].get<std::size_t>()];
   EXPECT_EQ(bin.substr(view["byteOffset"].get<std::size_t>(), view["byteLength"].get<std::size_t>()),
-            scene.engine_lightmap->png.bytes);
+            scene.engine_lightmaps[0].png.bytes);
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   std::string error, warning;
@@ -145,7 +145,7 @@ TEST(GltfWrite, WarpLayoutIsRequiredAndRecordedInTheExtras) {
   const lm::testing::ScratchDir dir;
   const std::string path = (dir / "final.gltf").string();
   Scene scene = lightmapped_scene();
-  scene.engine_lightmap->warp = identity_warp_map();
+  scene.engine_lightmaps[0].warp = identity_warp_map();
   write_scene(path, scene);
   const Json j = gltf_json(path);
   EXPECT_EQ(j["extensionsRequired"], Json{"ADLM_lightmap_warp"});

@@ -45,6 +45,10 @@ struct Material {
   /// surface too, bouncing and emitting as its front does, lightmapped on the front only.
   bool double_sided = false;
   TextureBinding base_color_texture;  ///< the baseColorTexture, if any
+  /// glTF writing: a material appended as a copy of read material `copy_of`,
+  /// its JSON (textures, extensions, extras) kept and the fields above
+  /// written over it as for a changed material; -1 = written from the fields.
+  int copy_of = -1;
   bool is_emitter() const { return emission.maxCoeff() > 0.0; }
 };
 
@@ -141,13 +145,15 @@ struct WarpMap {
   int height = 0;   ///< node rows, Hc + 1
 };
 
-/// The finished lightmap as engines load it (docs/compose.md "What engines
-/// read"): referenced from every material of a receiver through MOZ_lightmap
-/// and FB_materials_lightmap, on TEXCOORD_1.
+/// One page of the finished lightmap as engines load it (docs/compose.md
+/// "What engines read"): referenced from every material of a receiver on
+/// that page through MOZ_lightmap and FB_materials_lightmap, on TEXCOORD_1.
 struct EngineLightmap {
   ImageFile png;           ///< 8-bit PNG, sRGB-encoded E / intensity
   double intensity = 1.0;  ///< irradiance E (lux) at a PNG value of 1
   std::optional<WarpMap> warp;  ///< set for a warp layout (ADLM_lightmap_warp, required)
+  std::string image;       ///< URI of the page's float EXR, relative to the glTF (asset.extras.lightmap)
+  std::string preview;     ///< URI of its 8-bit preview PNG; empty = none
 };
 
 struct GltfDocument;  // the original glTF, kept for lossless writing (scene_io.cpp)
@@ -163,8 +169,9 @@ struct Scene {
   /// The lightmap page the tools work on (their --page, select_page()): only
   /// its meshes are in the lightmap; the others still occlude and reflect.
   int page = 0;
-  /// Written by compose --scene-out; never read back (the glTF keeps it as JSON).
-  std::optional<EngineLightmap> engine_lightmap;
+  /// One per page, in page order, written by compose --scene-out; empty =
+  /// none. Never read back (the glTF keeps it as JSON).
+  std::vector<EngineLightmap> engine_lightmaps;
   std::shared_ptr<const GltfDocument> gltf;  ///< null for non-glTF sources
   /// What the reader skipped, one line each (e.g. a primitive that is not
   /// TRIANGLES); tools print them as warnings.
@@ -174,11 +181,11 @@ struct Scene {
   const Material& material_of(const Mesh& mesh) const;
   /// Receivers get lightmap texels; emitters are lights, not receivers.
   bool is_receiver(const Mesh& mesh) const { return !material_of(mesh).is_emitter(); }
-  /// A receiver with lightmap UVs on the page worked on: what that page's
-  /// atlas lays out (an emitter's TEXCOORD_1, if the file has one, is no part of it).
-  bool is_in_lightmap(const Mesh& mesh) const {
-    return is_receiver(mesh) && mesh.has_lightmap_uvs() && mesh.lightmap_page == page;
-  }
+  /// A receiver with lightmap UVs, on any page: what the atlas lays out (an
+  /// emitter's TEXCOORD_1, if the file has one, is no part of it).
+  bool is_lightmapped(const Mesh& mesh) const { return is_receiver(mesh) && mesh.has_lightmap_uvs(); }
+  /// A receiver with lightmap UVs on the page worked on: what that page's atlas lays out.
+  bool is_in_lightmap(const Mesh& mesh) const { return is_lightmapped(mesh) && mesh.lightmap_page == page; }
 };
 
 /// Makes `page` the page `scene`'s tools work on. Throws lm::Error naming

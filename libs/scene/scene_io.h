@@ -30,10 +30,11 @@
 // meshes beyond those read are appended as new root nodes. Node transforms
 // and lights that were read are written as read. A mesh with TEXCOORD_1 and
 // no TEXCOORD_0 gets TEXCOORD_0 = its TEXCOORD_1 (glTF wants the indices
-// continuous). Scene::engine_lightmap, when set, is referenced from every
-// receiving material (MOZ_lightmap, FB_materials_lightmap; a warp layout's
-// ADLM_lightmap_warp, required), its images by URI in a .gltf and in the
-// BIN chunk of a .glb.
+// continuous). Each page's Scene::engine_lightmaps entry, when set, is referenced from
+// every receiving material on that page (MOZ_lightmap, FB_materials_lightmap;
+// a warp layout's ADLM_lightmap_warp, required), its images by URI in a
+// .gltf and in the BIN chunk of a .glb. A material appended with
+// Material::copy_of is written as a copy of that material's JSON.
 #pragma once
 
 #include <string>
