@@ -54,5 +54,31 @@ TEST(GiveReceiversMaterials, OnlyReceiversWithoutOneGetASharedWhiteMaterial) {
   EXPECT_EQ(scene.materials[1].albedo, Eigen::Vector3d(1, 1, 1));
 }
 
+TEST(GivePagesOwnMaterials, AMaterialOnSeveralPagesGetsOneCopyPerFurtherPage) {
+  scene::Scene scene;
+  scene.atlas.pages = 3;
+  scene::Mesh receiver;
+  receiver.V = scene::MatrixX3d::Zero(3, 3);
+  receiver.UV1 = scene::MatrixX2d::Zero(3, 2);
+  receiver.material = 0;
+  scene.meshes = {receiver, receiver, receiver, receiver, receiver};
+  scene.meshes[0].lightmap_page = 2, scene.meshes[1].lightmap_page = 1, scene.meshes[2].lightmap_page = 2;
+  scene.meshes[3].material = 1;  // only on page 0: keeps its material
+  scene.meshes[4].UV1.resize(0, 2), scene.meshes[4].lightmap_page = 0;  // not in the lightmap
+  scene.materials = {scene::Material{"stone", {0.3, 0.3, 0.3}, {0, 0, 0}, false, {}},
+                     scene::Material{"wood", {0.5, 0.4, 0.3}, {0, 0, 0}, false, {}}};
+  EXPECT_EQ(give_pages_own_materials(scene), 1);  // stone on pages 1 and 2: page 1 keeps it
+  EXPECT_EQ(scene.meshes[1].material, 0);
+  EXPECT_EQ(scene.meshes[0].material, 2);
+  EXPECT_EQ(scene.meshes[2].material, 2);
+  EXPECT_EQ(scene.meshes[3].material, 1);
+  EXPECT_EQ(scene.meshes[4].material, 0);
+  ASSERT_EQ(scene.materials.size(), 3u);
+  EXPECT_EQ(scene.materials[2].name, "stone");
+  EXPECT_EQ(scene.materials[2].albedo, scene.materials[0].albedo);
+  EXPECT_EQ(scene.materials[2].copy_of, 0);
+  EXPECT_EQ(give_pages_own_materials(scene), 0) << "every material is on one page now";
+}
+
 }  // namespace
 }  // namespace lm::compose

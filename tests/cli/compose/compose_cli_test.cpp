@@ -1,9 +1,14 @@
 // End-to-end runs of `compose` on small real EXR layers in a scratch folder.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "../tool_runner.h"
 #include "exr/exr_io.h"
@@ -338,6 +343,199 @@ TEST(ComposeCli, AWarpThatDoesNotFitIsOneLineAndLeavesNoFileBehind) {
                                " --scene-out " + quoted(dir / "final.gltf") + " --glb " + quoted(dir / "final.gltf"))
                 .exit_code,
             2);
+}
+
+// Pages: scenes/real/room.glb unwrapped at 16 texels/m on 256² pages (4 of
+// them), its "Room" material given extras and an extension to carry over,
+// and each page baked by the real bake.
+struct PagedRoom {
+  std::string atlas;
+  int pages = 0;
+  std::vector<std::string> direct;  ///< direct-<page>.exr
+};
+
+using Json = nlohmann::ordered_json;
+
+PagedRoom paged_room(const fs::path& dir) {
+  PagedRoom room;
+  room.atlas = (dir / "atlas.gltf").string();
+  const test::ToolRun u = run("unwrap", std::string(LM_SOURCE_DIR) + "/scenes/real/room.glb -o " + room.atlas +
+                                            " --resolution 256 --texels-per-unit 16 --quiet");
+  EXPECT_EQ(u.exit_code, 0) << u.err;
+  Json j = Json::parse(test::slurp(room.atlas));
+  Json& material = j["materials"][0];
+  material["extras"] = Json{{"kept", "yes"}};
+  material["extensions"]["KHR_materials_specular"] = Json{{"specularFactor", 0.5}};
+  j["extensionsUsed"].push_back("KHR_materials_specular");
+  std::ofstream(room.atlas) << j.dump(2);
+  room.pages = scene::read_scene(room.atlas).atlas.pages;
+  for (int page = 0; page < room.pages; ++page) {
+    room.direct.push_back((dir / ("direct-" + std::to_string(page) + ".exr")).string());
+    const test::ToolRun b = run("bake", room.atlas + " --page " + std::to_string(page) + " --samples 2 -o " + room.direct.back());
+    EXPECT_EQ(b.exit_code, 0) << b.err;
+  }
+  return room;
+}
+
+// "--direct D0 -o F0 ... --direct DN -o FN" with F = DIR/<stem>-<page>.exr.
+std::string page_arguments(const PagedRoom& room, const fs::path& dir, const std::string& stem) {
+  std::string args;
+  for (int page = 0; page < room.pages; ++page)
+    args += " --direct " + room.direct[std::size_t(page)] + " -o " + quoted(dir / (stem + "-" + std::to_string(page) + ".exr"));
+  return args;
+}
+
+// The meshes of `page` alone, as a one-page layout (no glTF behind it).
+scene::Scene page_alone(const scene::Scene& layout, int page) {
+  scene::Scene alone = layout;
+  alone.gltf = nullptr;
+  alone.atlas.pages = 1;
+  alone.meshes.clear();
+  for (const scene::Mesh& mesh : layout.meshes)
+    if (layout.is_lightmapped(mesh) && mesh.lightmap_page == page) {
+      alone.meshes.push_back(mesh);
+      alone.meshes.back().lightmap_page = 0;
+      alone.meshes.back().gltf_node = alone.meshes.back().gltf_mesh = alone.meshes.back().gltf_primitive = -1;
+    }
+  return alone;
+}
+
+TEST(ComposeCliPages, EachPageIsComposedAsThatPageAlone) {
+  const fs::path dir = test::scratch_dir();
+  const PagedRoom room = paged_room(dir);
+  ASSERT_EQ(room.pages, 4);
+  const std::string options = " --seams " + room.atlas + kEverySeam + " --pixel-type float";
+  const test::ToolRun all = run("compose", page_arguments(room, dir, "final") + options);
+  ASSERT_EQ(all.exit_code, 0) << all.err;
+  const scene::Scene layout = scene::read_scene(room.atlas);
+  std::size_t seams_blended = 0;
+  for (int page = 0; page < room.pages; ++page) {
+    const std::string alone = (dir / ("alone-" + std::to_string(page) + ".gltf")).string();
+    scene::write_scene(alone, page_alone(layout, page));
+    const fs::path out = dir / ("alone-" + std::to_string(page) + ".exr");
+    const test::ToolRun one = run("compose", "--direct " + room.direct[std::size_t(page)] + " -o " + quoted(out) +
+                                                 " --seams " + alone + kEverySeam + " --pixel-type float");
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    const exr::ExrFile paged = exr::read_exr((dir / ("final-" + std::to_string(page) + ".exr")).string());
+    const exr::ExrFile single = exr::read_exr(out.string());
+    EXPECT_EQ(paged.attributes.at("compose:page"), std::to_string(page));
+    EXPECT_EQ(single.attributes.count("compose:page"), 0u);
+    EXPECT_EQ(paged.attributes.count("input:" + room.direct[std::size_t(page)]), 1u);
+    EXPECT_EQ(paged.attributes.at("compose:seam_edges"), single.attributes.at("compose:seam_edges")) << page;
+    seams_blended += std::stoul(paged.attributes.at("compose:seam_edges"));
+    for (const char* c : {"R", "G", "B", "A"})
+      EXPECT_TRUE(paged.image.channel(c).texels == single.image.channel(c).texels) << "page " << page << " " << c;
+  }
+  EXPECT_GT(seams_blended, 0u) << "the test needs seams to blend";
+}
+
+TEST(ComposeCliPages, ACountOtherThanOnePerPageIsAnError) {
+  const fs::path dir = test::scratch_dir();
+  const PagedRoom room = paged_room(dir);
+  const std::string seams = " --seams " + room.atlas;
+  // Counts that disagree on the command line: exit 2, naming the option and both counts.
+  const test::ToolRun short_direct = run("compose", page_arguments(room, dir, "final") + " -o " + quoted(dir / "extra.exr") + seams);
+  EXPECT_EQ(short_direct.exit_code, 2);
+  EXPECT_NE(short_direct.err.find("--direct: 4 files for 5 outputs (-o)"), std::string::npos) << short_direct.err;
+  const test::ToolRun one_png = run("compose", page_arguments(room, dir, "final") + " --png " + quoted(dir / "p.png") + seams);
+  EXPECT_EQ(one_png.exit_code, 2);
+  EXPECT_NE(one_png.err.find("--png: 1 file for 4 outputs (-o)"), std::string::npos) << one_png.err;
+  const test::ToolRun two_warps = run("compose", page_arguments(room, dir, "final") + " --warp a.exr --warp b.exr" + seams);
+  EXPECT_EQ(two_warps.exit_code, 2);
+  EXPECT_NE(two_warps.err.find("--warp: 2 files for 4 outputs (-o)"), std::string::npos) << two_warps.err;
+  // Agreeing with each other but not with the scene: exit 1, one line naming it.
+  const test::ToolRun one_page = run("compose", "--direct " + room.direct[0] + " -o " + quoted(dir / "final-0.exr") + seams);
+  expect_one_line_error(one_page, room.atlas);
+  EXPECT_NE(one_page.err.find("the atlas has 4 lightmap pages but -o names 1 file"), std::string::npos) << one_page.err;
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().rfind("final", 0), std::string::npos) << entry.path();
+}
+
+// The material JSON without the lightmap references compose adds.
+Json without_lightmap(Json material) {
+  material["extensions"].erase("MOZ_lightmap");
+  material["extensions"].erase("FB_materials_lightmap");
+  if (material["extensions"].empty()) material.erase("extensions");
+  return material;
+}
+
+TEST(ComposeCliPages, SceneOutGivesEveryPageItsLightmapAndEveryMaterialOnePage) {
+  const fs::path dir = test::scratch_dir();
+  const PagedRoom room = paged_room(dir);
+  std::string pngs;
+  for (int page = 0; page < room.pages; ++page) pngs += " --png " + quoted(dir / ("final-" + std::to_string(page) + ".png"));
+  const test::ToolRun r = run("compose", page_arguments(room, dir, "final") + pngs + " --seams " + room.atlas +
+                                             " --scene-out " + quoted(dir / "final.gltf") + " --glb " + quoted(dir / "final.glb"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json in = Json::parse(test::slurp(room.atlas));
+  const Json j = Json::parse(test::slurp(dir / "final.gltf"));
+
+  const Json& record = j["asset"]["extras"]["lightmap"];
+  EXPECT_EQ(record["pages"], 4);
+  EXPECT_FALSE(record.contains("image"));
+  ASSERT_EQ(record["page_files"].size(), 4u);
+  for (int page = 0; page < room.pages; ++page) {
+    const std::string k = std::to_string(page);
+    EXPECT_EQ(record["page_files"][std::size_t(page)], (Json{{"image", "final-" + k + ".exr"}, {"preview", "final-" + k + ".png"}}));
+  }
+  // Every receiving primitive's material references its page's texture, whose PNG times the intensity is that page's EXR.
+  std::map<int, int> page_of_material;
+  std::size_t receivers = 0;
+  for (const Json& mesh : j["meshes"])
+    for (const Json& primitive : mesh["primitives"]) {
+      if (!primitive["attributes"].contains("TEXCOORD_1")) continue;
+      ++receivers;
+      const int page = primitive["extras"]["lightmap_page"].get<int>(), m = primitive["material"].get<int>();
+      const auto [it, is_new] = page_of_material.emplace(m, page);
+      EXPECT_EQ(it->second, page) << "material " << m << " is on two pages";
+      const Json& moz = j["materials"][std::size_t(m)]["extensions"]["MOZ_lightmap"];
+      const Json& texture = j["textures"][moz["index"].get<std::size_t>()];
+      EXPECT_EQ(j["images"][texture["source"].get<std::size_t>()]["uri"], "final-lightmap-" + std::to_string(page) + ".png");
+      EXPECT_EQ(j["materials"][std::size_t(m)]["extensions"]["FB_materials_lightmap"]["lightmapTexture"]["index"], moz["index"]);
+      const Image lightmap = exr::read_exr((dir / ("final-" + std::to_string(page) + ".exr")).string()).image;
+      float largest = 0;
+      for (const char* c : {"R", "G", "B"})
+        for (const float v : lightmap.channel(c).texels) largest = std::max(largest, v);
+      // The intensity is the largest value before the EXR rounds it to half (11 bits).
+      EXPECT_NEAR(moz["intensity"].get<double>(), double(largest), largest * 1e-3) << "page " << page;
+    }
+  EXPECT_GT(receivers, 4u);
+  std::set<int> pages_seen;
+  for (const auto& entry : page_of_material) pages_seen.insert(entry.second);
+  EXPECT_EQ(pages_seen.size(), 4u);
+  // The materials on several pages were copied whole: textures, extensions and extras, only the lightmap differs.
+  ASSERT_GT(j["materials"].size(), in["materials"].size());
+  std::size_t copies_of_room = 0;
+  for (const Json& material : j["materials"])
+    if (material["name"] == "Room") {
+      EXPECT_EQ(without_lightmap(material), in["materials"][0]);
+      ++copies_of_room;
+    }
+  EXPECT_GT(copies_of_room, 1u);
+  for (int page = 0; page < room.pages; ++page)
+    EXPECT_NE(test::slurp(dir / "final.glb").find(test::slurp(dir / ("final-lightmap-" + std::to_string(page) + ".png"))),
+              std::string::npos) << "the .glb holds page " << page << "'s PNG";
+}
+
+TEST(ComposeCliPages, AFailureOnAnyPageLeavesNoFileBehind) {
+  const fs::path dir = test::scratch_dir();
+  const PagedRoom room = paged_room(dir);
+  const std::string scene_out = " --seams " + room.atlas + " --scene-out " + quoted(dir / "final.gltf");
+  const auto only_inputs_left = [&] {
+    for (const auto& entry : fs::directory_iterator(dir))
+      EXPECT_EQ(entry.path().filename().string().rfind("final", 0), std::string::npos) << entry.path();
+  };
+  // The last page's layer has no A: the pages before it were written, and are gone again.
+  PagedRoom broken = room;
+  Image rgb = layer_image(1.0f, 256);
+  rgb.channels.pop_back();
+  broken.direct.back() = write_layer(dir, "no-coverage", rgb);
+  expect_one_line_error(run("compose", page_arguments(broken, dir, "final") + scene_out), broken.direct.back());
+  only_inputs_left();
+  // The .glb, the last file, cannot be written.
+  const fs::path glb = dir / "no-such-folder" / "final.glb";
+  expect_one_line_error(run("compose", page_arguments(room, dir, "final") + scene_out + " --glb " + quoted(glb)), glb.string());
+  only_inputs_left();
 }
 
 TEST(ComposeCli, MismatchedSizeIsOneLineNamingTheFileAndLeavesNoOutput) {
