@@ -1,10 +1,11 @@
 // The viewer in Debian's headless Chromium (WebGL on SwiftShader, the CPU
 // renderer) against preview's render of the same camera: the demo's
 // standard and adaptive layouts, a warp layout against the mesh layout it
-// stands for, and a small scene of the material and camera features both
-// read.
+// stands for, a small scene of the material and camera features both read,
+// and a scene on four lightmap pages against the same scene on one.
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
+import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import path from "node:path";
 import { after, before, test } from "node:test";
 
@@ -28,6 +29,10 @@ const kTolerance = 0.5;
 // one covers it in one renderer's 2x2 samples and misses it in the other's
 // more often (measured 2.07 and 2.15); a grid half a texel off measures 13.5.
 const kGridTolerance = 3;
+// One lightmap page against four at the same texel density: the same
+// irradiance on other texel grids, each page in its own 8-bit steps (its own
+// intensity). Measured 0.036 levels; page 0's lightmap on every material 21.
+const kPagesTolerance = kTolerance;
 
 let browser, out, viewer;
 // final.gltf is the warp layout: its lightmap is read through the warp map
@@ -136,4 +141,47 @@ test("vertex colours, a transformed texture, a texture on TEXCOORD_1 and the glT
   assert.equal(shot.height, expected.height, "the viewer's picture is not as high as the camera's aspect ratio says");
   assert_close("materials, standard", lit_difference(shot, 0, expected, 0, kSize));
   assert_close("materials, adaptive", lit_difference(shot, kSize + kGap, expected, kSize + kGap, kSize));
+});
+
+// scenes/real/room.glb at 16 texels a metre, unwrapped, baked and composed
+// in `run` as `name`.gltf: on one 512² page, or on 256² pages (four).
+function room_at_16_texels_per_metre(run, name, resolution) {
+  const atlas = path.join(run, `${name}-atlas.glb`);
+  tool("unwrap", path.join(source_dir, "scenes", "real", "room.glb"), "-o", atlas, "--resolution", String(resolution),
+    "--texels-per-unit", "16");
+  const pages = JSON.parse(glb_json(atlas)).asset.extras.lightmap.pages ?? 1;
+  const layers = [];
+  for (let page = 0; page < pages; ++page) {
+    const direct = path.join(run, `${name}-direct-${page}.exr`);
+    tool("bake", atlas, "--page", String(page), "--samples", "4", "-o", direct);
+    layers.push("--direct", direct, "-o", path.join(run, `${name}-final-${page}.exr`));
+  }
+  tool("compose", ...layers, "--seams", atlas, "--scene-out", path.join(run, `${name}.gltf`));
+  return pages;
+}
+
+// The JSON chunk of a .glb (glTF 2.0 §4.4).
+function glb_json(glb) {
+  const bytes = readFileSync(glb);
+  return bytes.subarray(20, 20 + bytes.readUInt32LE(12)).toString("utf8");
+}
+
+test("a scene on four lightmap pages draws each page's lightmap on its own meshes", async () => {
+  const run = path.join(out, "pages");
+  mkdirSync(run, { recursive: true });
+  assert.equal(room_at_16_texels_per_metre(run, "one", 512), 1);
+  assert.equal(room_at_16_texels_per_metre(run, "paged", 256), 4);
+  // The same irradiance on other texel grids, each side exposed alike (the left side's exposure).
+  const shot = await screenshot("left=pages/one.gltf&right=pages/paged.gltf");
+  assert_close("four pages against one", lit_difference(shot, 0, shot, kSize + kGap, kSize), kPagesTolerance);
+  // And the pages matter: page 0's lightmap on every material is another picture.
+  const paged = JSON.parse(readFileSync(path.join(run, "paged.gltf"), "utf8"));
+  const page0 = paged.materials.find((m) => m.extensions?.MOZ_lightmap).extensions;
+  for (const material of paged.materials)
+    if (material.extensions?.MOZ_lightmap) Object.assign(material.extensions, structuredClone(page0));
+  writeFileSync(path.join(run, "page0.gltf"), JSON.stringify(paged));
+  const wrong = await screenshot("left=pages/one.gltf&right=pages/page0.gltf");
+  const difference = lit_difference(wrong, 0, wrong, kSize + kGap, kSize);
+  console.log(`page 0's lightmap everywhere: mean |difference| ${difference.mean.toFixed(3)} levels`);
+  assert.ok(difference.mean > 4 * kPagesTolerance, "drawing every page with page 0's lightmap changed nothing");
 });

@@ -1,8 +1,9 @@
 // The viewer page (scripts/view): two glTF files of a pipeline run side by
 // side (default: the standard layout standard.gltf, the adaptive final.gltf),
-// each lit by its lightmap as an engine reads it (MOZ_lightmap: E = intensity
-// × the sRGB-decoded texel on TEXCOORD_1; a warp layout looks the lightmap up
-// at warp(TEXCOORD_1) first, warp_lookup.glsl), shown as preview shows it:
+// each lit by its lightmap as an engine reads it (each material's own
+// MOZ_lightmap, one texture per lightmap page: E = intensity × the
+// sRGB-decoded texel on TEXCOORD_1; a warp layout looks the lightmap up at
+// warp(TEXCOORD_1) first, warp_lookup.glsl), shown as preview shows it:
 // back faces of single-sided materials culled (glTF's doubleSided false),
 // radiance albedo·E/π, 2×2 samples a pixel, the exposure that maps the 99th
 // percentile of luminance to 0.9, sRGB. URL parameters: left, right (files
@@ -57,6 +58,16 @@ async function warp_texture(parser, base, warp) {
   texture.minFilter = texture.magFilter = THREE.NearestFilter;
   texture.needsUpdate = true;
   return texture;
+}
+
+// The materials of a page share its warp map: decoded once per texture.
+const warp_textures = new WeakMap();
+function shared_warp_texture(parser, base, warp) {
+  if (!warp_textures.has(parser)) warp_textures.set(parser, new Map());
+  const decoded = warp_textures.get(parser);
+  const key = warp.warpTexture.index;
+  if (!decoded.has(key)) decoded.set(key, warp_texture(parser, base, warp));
+  return decoded.get(key);
 }
 
 function vertex_shader() {
@@ -193,7 +204,7 @@ async function lightmapped_material(parser, base, def, geometry, warp_glsl, unif
     const warp = lightmap.extensions?.[kWarp];
     if (warp) {
       defines.USE_WARP = "";
-      uniforms.warpMap.value = await warp_texture(parser, base, warp);
+      uniforms.warpMap.value = await shared_warp_texture(parser, base, warp);
     }
   }
   uniforms_of_all.push(uniforms);
@@ -221,8 +232,12 @@ async function load_side(file, warp_glsl) {
   }
   gltf.scene.updateMatrixWorld(true);
   const camera = await first_camera(gltf.parser);
-  const intensity = (gltf.parser.json.materials ?? []).map((m) => m.extensions?.MOZ_lightmap?.intensity).find((i) => i !== undefined);
-  return { file, scene: gltf.scene, uniforms, meshes, camera, intensity, warped: !!gltf.parser.json.extensionsRequired?.includes(kWarp) };
+  // One lightmap texture per page (compose gives each page its own materials).
+  const lightmaps = new Map();
+  for (const m of gltf.parser.json.materials ?? [])
+    if (m.extensions?.MOZ_lightmap) lightmaps.set(m.extensions.MOZ_lightmap.index, m.extensions.MOZ_lightmap.intensity);
+  return { file, scene: gltf.scene, uniforms, meshes, camera, intensities: [...lightmaps.values()],
+    warped: !!gltf.parser.json.extensionsRequired?.includes(kWarp) };
 }
 
 // The scene's first perspective camera, nodes visited depth first from the
@@ -328,6 +343,13 @@ function auto_exposure(renderer, target, width, height) {
   return 0.9 / sorted[Math.min(sorted.length - 1, Math.floor(0.99 * sorted.length))];
 }
 
+// "intensity 12.9 lx", or for a scene on several lightmap pages "4 pages, intensity 3.1 to 12.9 lx".
+function intensity_label(intensities) {
+  if (intensities.length === 0) return "no MOZ_lightmap";
+  const [lo, hi] = [Math.min(...intensities), Math.max(...intensities)].map((i) => i.toPrecision(4));
+  return intensities.length === 1 ? `intensity ${hi} lx` : `${intensities.length} pages, intensity ${lo} to ${hi} lx`;
+}
+
 async function main() {
   const warp_glsl = await text("/app/warp_lookup.glsl");
   const files = [params.get("left") ?? "standard.gltf", params.get("right") ?? "final.gltf"];
@@ -398,7 +420,7 @@ async function main() {
   });
   document.getElementById("labels").textContent = sides
     .map((s, i) => `${i ? "right" : "left"}: ${s.file}${s.warped ? " (warp layout)" : ""}, ` +
-      (s.intensity === undefined ? "no MOZ_lightmap" : `intensity ${s.intensity.toPrecision(4)} lx`))
+      intensity_label(s.intensities))
     .join(" | ");
   status.textContent = "";
   document.body.dataset.ready = "true";
