@@ -1,7 +1,8 @@
 // Every glTF and glb the suite writes passes the Khronos glTF-Validator with
 // no error and no warning: unwrap's atlas, remap's adaptive layout, compose's
 // --scene-out (.gltf and .glb, the mesh layout and the warp layout), on every
-// shipped scene, both real scenes and an OBJ without texture coordinates; and
+// shipped scene, both real scenes (one on four lightmap pages too) and an
+// OBJ without texture coordinates; and
 // the warp layout lists its extension as required (which a stock loader
 // must refuse), the mesh layout none.
 import assert from "node:assert/strict";
@@ -52,6 +53,27 @@ for (const file of ["room.glb", "living_room.glb"]) {
     for (const written of ["atlas.glb", "final.gltf", "final.glb"]) await assert_valid(path.join(out, written));
   });
 }
+
+test("compose's scene of scenes/real/room.glb on four lightmap pages is valid glTF, in both layouts", async () => {
+  const out = scratch("pages");
+  const atlas = path.join(out, "atlas.glb");
+  tool("unwrap", path.join(source_dir, "scenes", "real", "room.glb"), "-o", atlas, "--resolution", "256", "--texels-per-unit", "16");
+  const pages = [0, 1, 2, 3];
+  const file = (stem, page) => path.join(out, `${stem}-${page}.exr`);
+  for (const page of pages) {
+    tool("bake", atlas, "--page", String(page), "--samples", "1", "-o", file("pass0", page));
+    tool("wavelet", file("pass0", page), "-o", file("gradient", page));
+    tool("relax", file("gradient", page), "-o", file("warp", page), "--atlas", atlas, "--page", String(page), "--cell", "4");
+  }
+  const layers = pages.flatMap((page) => ["--direct", file("pass0", page)]);
+  tool("compose", ...layers, ...pages.flatMap((page) => ["-o", file("final", page)]), "--seams", atlas,
+    "--scene-out", path.join(out, "final.gltf"), "--glb", path.join(out, "final.glb"));
+  tool("compose", ...layers, ...pages.flatMap((page) => ["-o", file("warped", page), "--warp", file("warp", page)]), "--seams", atlas,
+    "--scene-out", path.join(out, "warped.gltf"), "--glb", path.join(out, "warped.glb"));
+  for (const written of ["final.gltf", "final.glb", "warped.gltf", "warped.glb"]) await assert_valid(path.join(out, written));
+  const warped = JSON.parse(readFileSync(path.join(out, "warped.gltf"), "utf8"));
+  assert.deepEqual(warped.asset.extras.lightmap.page_files.map((f) => f.warp.exr), pages.map((page) => `warp-${page}.exr`));
+});
 
 test("an OBJ without texture coordinates unwraps to a valid glb (TEXCOORD_0 written)", async () => {
   const out = scratch("obj");
