@@ -1,8 +1,9 @@
 // Options that name one file per lightmap page (scene::AtlasInfo::pages):
-// the tools that see the whole scene at once (evaluate, preview) take a
-// lightmap or warp EXR for every page of the atlas, in page order. A count that the command line alone shows is wrong is a
-// command-line mistake (exit 2); one that is wrong for the scene read is the
-// scene's error (exit 1).
+// the tools that see the whole scene at once (compose, evaluate, preview)
+// take a lightmap or warp EXR for every page of the atlas, in page order. A
+// count that the command line alone shows is wrong is a command-line
+// mistake (exit 2); one that is wrong for the scene read is the scene's
+// error (exit 1).
 #pragma once
 
 #include <cstddef>

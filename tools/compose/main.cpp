@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/page_files.h"
 #include "cli/run_tool.h"
 #include "compose/dilate.h"
 #include "compose/engine_scene.h"
@@ -38,11 +39,6 @@ struct Args {
 };
 
 int page_count(const Args& args) { return int(args.outputs.size()); }
-
-// "1 file", "3 files".
-std::string files_text(int count, const std::string& noun) {
-  return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
-}
 
 // The layer options given, with their files (one per page).
 std::vector<std::pair<std::string, const std::vector<std::string>*>> layer_options(const Args& args) {
@@ -77,9 +73,7 @@ lm::compose::Expression layer_expression(const Args& args) {
 lm::scene::Scene read_layout(const Args& args) {
   if (args.seams.empty()) return {};
   lm::scene::Scene scene = lm::scene::read_scene(args.seams);
-  if (scene.atlas.pages != page_count(args))
-    throw lm::Error(args.seams, "the atlas has " + files_text(scene.atlas.pages, "lightmap page") + " but -o names " +
-                                    files_text(page_count(args), "file") + " (one per page)");
+  lm::cli::require_file_per_page(args.seams, scene.atlas.pages, "-o", args.outputs.size());
   return scene;
 }
 
@@ -198,14 +192,6 @@ void run_compose(const Args& args) {
   written.keep();
 }
 
-// A command-line error unless `option` names one file per page (or, when
-// `may_be_absent`, none).
-void check_count(const std::string& option, std::size_t count, const Args& args, bool may_be_absent) {
-  const std::size_t pages = args.outputs.size();
-  if (count == pages || (may_be_absent && count == 0)) return;
-  throw CLI::ValidationError(option + ": " + files_text(int(count), "file") + " for " + files_text(int(pages), "output") +
-                             " (-o): one per lightmap page, in page order");
-}
 
 }  // namespace
 
@@ -264,9 +250,9 @@ int main(int argc, char** argv) {
   app.callback([&] {
     if (args.direct.empty() && args.indirect.empty() && args.ao.empty())
       throw CLI::ValidationError("give at least one layer: --direct, --indirect or --ao");
-    for (const auto& [name, paths] : layer_options(args)) check_count("--" + name, paths->size(), args, false);
-    check_count("--png", args.pngs.size(), args, true);
-    check_count("--warp", args.warps.size(), args, true);
+    for (const auto& [name, paths] : layer_options(args)) lm::cli::require_file_count("--" + name, paths->size(), args.outputs.size(), "outputs (-o)", false);
+    lm::cli::require_file_count("--png", args.pngs.size(), args.outputs.size(), "outputs (-o)", true);
+    lm::cli::require_file_count("--warp", args.warps.size(), args.outputs.size(), "outputs (-o)", true);
     args.is_angle_given = max_angle->count() > 0;
   });
   return lm::cli::run_tool(app, argc, argv, [&] { run_compose(args); });

@@ -446,7 +446,7 @@ TEST(ComposeCliPages, ACountOtherThanOnePerPageIsAnError) {
   // Agreeing with each other but not with the scene: exit 1, one line naming it.
   const test::ToolRun one_page = run("compose", "--direct " + room.direct[0] + " -o " + quoted(dir / "final-0.exr") + seams);
   expect_one_line_error(one_page, room.atlas);
-  EXPECT_NE(one_page.err.find("the atlas has 4 lightmap pages but -o names 1 file"), std::string::npos) << one_page.err;
+  EXPECT_NE(one_page.err.find("4 lightmap pages but -o names 1 file"), std::string::npos) << one_page.err;
   for (const auto& entry : fs::directory_iterator(dir))
     EXPECT_EQ(entry.path().filename().string().rfind("final", 0), std::string::npos) << entry.path();
 }
