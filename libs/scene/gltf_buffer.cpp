@@ -178,14 +178,26 @@ void write_buffer(Json& j, GltfBuffer& buffer, bool binary) {
   j["buffers"] = Json::array({out});
 }
 
+namespace {
+
+std::size_t padded_to_4(std::size_t bytes) { return (bytes + 3) / 4 * 4; }
+
+}  // namespace
+
+std::size_t glb_bytes(std::size_t json_bytes, std::size_t bin_bytes) {
+  return 12 + 8 + padded_to_4(json_bytes) + (bin_bytes == 0 ? 0 : 8 + padded_to_4(bin_bytes));
+}
+
 std::string glb_container(const std::string& json, const std::string& bin) {
+  if (glb_bytes(json.size(), bin.size()) > kMaxGlbBytes)
+    throw GlbTooLarge("a .glb of " + std::to_string(glb_bytes(json.size(), bin.size())) +
+                " bytes is over glTF's 4 GiB limit (its lengths are 32-bit)");
   std::string json_chunk = json;
   while (json_chunk.size() % 4) json_chunk.push_back(' ');
   std::string bin_chunk = bin;
   while (bin_chunk.size() % 4) bin_chunk.push_back('\0');
   auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
-  const size_t bin_part = bin_chunk.empty() ? 0 : 8 + bin_chunk.size();
-  const auto total = static_cast<uint32_t>(12 + 8 + json_chunk.size() + bin_part);
+  const auto total = static_cast<uint32_t>(glb_bytes(json.size(), bin.size()));
   std::string out = "glTF" + u32(2) + u32(total) + u32(static_cast<uint32_t>(json_chunk.size())) + u32(0x4E4F534Au) + json_chunk;
   if (!bin_chunk.empty()) out += u32(static_cast<uint32_t>(bin_chunk.size())) + u32(0x004E4942u) + bin_chunk;
   return out;

@@ -5,11 +5,13 @@
 // (glTF 2.0 §3.6, §4.4).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "core/error.h"
 #include "scene/gltf_document.h"
 
 namespace lm::scene {
@@ -46,7 +48,21 @@ void repack_views(Json& j, const std::vector<std::string>& in_buffers, GltfBuffe
 /// Sets `j`'s buffers to the one buffer: embedded as base64 unless `binary`.
 void write_buffer(Json& j, GltfBuffer& buffer, bool binary);
 
-/// The .glb container (12-byte header, JSON chunk, BIN chunk) of `json` and `bin`.
+/// The most bytes a .glb may have: its header's lengths are uint32 (glTF 2.0 §4.4).
+constexpr std::size_t kMaxGlbBytes = 0xFFFFFFFFu;
+
+/// The size of the .glb of a JSON chunk and a BIN chunk (none when 0) of these
+/// sizes, each padded to 4 bytes.
+std::size_t glb_bytes(std::size_t json_bytes, std::size_t bin_bytes);
+
+/// A scene too large for a .glb; the message names no file (write_scene adds it).
+class GlbTooLarge : public Error {
+ public:
+  using Error::Error;
+};
+
+/// The .glb container (12-byte header, JSON chunk, BIN chunk) of `json` and
+/// `bin`. Throws GlbTooLarge past kMaxGlbBytes.
 std::string glb_container(const std::string& json, const std::string& bin);
 
 /// Adds `name` to `j`'s extensionsUsed (once).

@@ -13,6 +13,7 @@
 #include "core/atomic_write.h"
 #include "core/test_scratch.h"
 #include "exr/png_io.h"
+#include "scene/gltf_buffer.h"
 #include "scene/scene_io.h"
 
 namespace lm::scene {
@@ -68,6 +69,15 @@ std::pair<Json, std::string> glb_chunks(const std::string& path) {
   std::uint32_t bin_length = 0;
   std::memcpy(&bin_length, bin_chunk.data(), 4);
   return {Json::parse(bytes.substr(20, json_length)), bin_chunk.substr(8, bin_length)};
+}
+
+// The header's lengths are uint32: a .glb past 4 GiB cannot be written
+// (sizes only; the container itself is never built that large).
+TEST(GltfWrite, GlbSizeCountsPaddedChunksAndItsLimitIsTheHeadersUint32) {
+  EXPECT_EQ(glb_bytes(5, 0), 12u + 8u + 8u);
+  EXPECT_EQ(glb_bytes(8, 1), 12u + 8u + 8u + 8u + 4u);
+  EXPECT_LE(glb_bytes(kMaxGlbBytes - 64, 0), kMaxGlbBytes);
+  EXPECT_GT(glb_bytes(kMaxGlbBytes - 64, 64), kMaxGlbBytes);
 }
 
 TEST(GltfWrite, MeshWithOnlyLightmapUvsGetsThemAsTexcoord0Too) {

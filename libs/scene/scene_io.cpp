@@ -4,6 +4,7 @@
 
 #include "core/atomic_write.h"
 #include "core/error.h"
+#include "scene/gltf_buffer.h"
 #include "scene/gltf_document.h"
 #include "scene/mesh_io.h"
 
@@ -55,7 +56,13 @@ void write_scene(const std::string& path, const Scene& scene) {
   const std::filesystem::path target = path == "-" ? std::filesystem::current_path() : std::filesystem::path(path);
   std::string out_dir = path == "-" ? target.string() : target.parent_path().string();
   if (out_dir.empty()) out_dir = ".";
-  write_file_bytes(path, gltf_bytes(scene, format == Format::Glb, out_dir));
+  std::string bytes;
+  try {
+    bytes = gltf_bytes(scene, format == Format::Glb, out_dir);
+  } catch (const GlbTooLarge& e) {
+    throw Error(path, e.what());
+  }
+  write_file_bytes(path, bytes);
 }
 
 }  // namespace lm::scene
