@@ -250,9 +250,14 @@ int main(int argc, char** argv) {
   app.callback([&] {
     if (args.direct.empty() && args.indirect.empty() && args.ao.empty())
       throw CLI::ValidationError("give at least one layer: --direct, --indirect or --ao");
-    for (const auto& [name, paths] : layer_options(args)) lm::cli::require_file_count("--" + name, paths->size(), args.outputs.size(), "outputs (-o)", false);
+    for (const auto& [name, paths] : layer_options(args))
+      lm::cli::require_file_count("--" + name, paths->size(), args.outputs.size(), "outputs (-o)", false);
     lm::cli::require_file_count("--png", args.pngs.size(), args.outputs.size(), "outputs (-o)", true);
     lm::cli::require_file_count("--warp", args.warps.size(), args.outputs.size(), "outputs (-o)", true);
+    // Standard output holds one EXR: the pages would run together in it.
+    if (args.outputs.size() > 1 && std::count(args.outputs.begin(), args.outputs.end(), "-") > 0)
+      throw CLI::ValidationError("-o", "'-' (standard output) holds one lightmap page, not " +
+                                           std::to_string(args.outputs.size()));
     args.is_angle_given = max_angle->count() > 0;
   });
   return lm::cli::run_tool(app, argc, argv, [&] { run_compose(args); });

@@ -443,6 +443,13 @@ TEST(ComposeCliPages, ACountOtherThanOnePerPageIsAnError) {
   const test::ToolRun two_warps = run("compose", page_arguments(room, dir, "final") + " --warp a.exr --warp b.exr" + seams);
   EXPECT_EQ(two_warps.exit_code, 2);
   EXPECT_NE(two_warps.err.find("--warp: 2 files for 4 outputs (-o)"), std::string::npos) << two_warps.err;
+  std::string to_stdout = "-o -";
+  for (std::size_t page = 1; page < room.direct.size(); ++page) to_stdout += " -o " + quoted(dir / "more.exr");
+  std::string layers;
+  for (const std::string& direct : room.direct) layers += " --direct " + direct;
+  const test::ToolRun stdout_pages = run("compose", layers + " " + to_stdout + seams);
+  EXPECT_EQ(stdout_pages.exit_code, 2);
+  EXPECT_NE(stdout_pages.err.find("standard output) holds one lightmap page, not 4"), std::string::npos) << stdout_pages.err;
   // Agreeing with each other but not with the scene: exit 1, one line naming it.
   const test::ToolRun one_page = run("compose", "--direct " + room.direct[0] + " -o " + quoted(dir / "final-0.exr") + seams);
   expect_one_line_error(one_page, room.atlas);
