@@ -162,8 +162,8 @@ scene::Mesh split_at_seams(const scene::Mesh& mesh, const std::vector<const Char
 
 // The meshes with their lightmap UVs: a receiver split at its seams, one
 // mesh per page its charts are on (the first in its place, the others
-// appended: a primitive is drawn with one lightmap), emitters without
-// TEXCOORD_1.
+// appended and named after their page: a primitive is drawn with one
+// lightmap), emitters without TEXCOORD_1.
 std::vector<scene::Mesh> meshes_with_lightmap_uvs(const scene::Scene& scene, const std::vector<ChartUV>& charts) {
   std::vector<std::map<int, std::vector<const ChartUV*>>> by_mesh_page(scene.meshes.size());
   for (const ChartUV& c : charts) by_mesh_page[c.mesh][c.page].push_back(&c);
@@ -173,7 +173,11 @@ std::vector<scene::Mesh> meshes_with_lightmap_uvs(const scene::Scene& scene, con
     // A receiver every triangle of which was left out keeps none: degenerate UVs are never written.
     if (scene.is_receiver(mesh) && mesh.triangle_count() > 0 && by_mesh_page[m].empty())
       pieces[m].push_back(split_at_seams(mesh, {}));
-    for (const auto& [page, on_page] : by_mesh_page[m]) pieces[m].push_back(split_at_seams(mesh, on_page));
+    for (const auto& [page, on_page] : by_mesh_page[m]) {
+      pieces[m].push_back(split_at_seams(mesh, on_page));
+      // The pieces after the first become primitives of their own: named apart in files and messages.
+      if (pieces[m].size() > 1) pieces[m].back().name += " (lightmap page " + std::to_string(page) + ")";
+    }
     if (!scene.is_receiver(mesh) || mesh.triangle_count() == 0) {
       pieces[m].push_back(mesh);
       if (!scene.is_receiver(mesh)) pieces[m].back().UV1.resize(0, 2);

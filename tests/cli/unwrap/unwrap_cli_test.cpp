@@ -148,6 +148,11 @@ TEST(UnwrapCli, ASceneLargerThanOneAtlasGetsPagesEachAValidLayout) {
     EXPECT_TRUE(check.is_valid()) << "page " << page << ": " << check.describe();
   }
   EXPECT_EQ(json["triangles"]["charted"].get<long long>(), on_pages);
+  // room.glb's largest primitive spans pages: its pieces after the first are named after their page.
+  int named_pieces = 0;
+  for (const auto& mesh : written.meshes)
+    if (mesh.name.find(" (lightmap page " + std::to_string(mesh.lightmap_page) + ")") != std::string::npos) ++named_pieces;
+  EXPECT_GE(named_pieces, 1);
   EXPECT_THROW(lm::scene::select_page(written, written.atlas.pages, out.string()), lm::Error);
 }
 
