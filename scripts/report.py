@@ -18,12 +18,6 @@ import subprocess
 import sys
 
 
-# Surface points evaluate scores. The RMSE at transitions rests on the few
-# percent of points near a shadow edge: on room.glb at 512² its ratio moved
-# between 0.66x and 1.13x from one point set of 20 000 to another, and
-# settles (0.77-0.80x) from 80 000 on, which costs evaluate under a second.
-DEFAULT_POINTS = 160000
-
 def load_json(path):
     with open(path) as f:
         return json.load(f)
@@ -69,11 +63,13 @@ def page_files(out, path):
 def evaluation(out, bin_dir, scene, final_layout, final_lightmap, warp, points):
     result = out / "evaluate.json"
     through = [flag for w in page_files(out, warp) for flag in ("--warp", str(w))] if warp else []
+    # Without --points, evaluate's default, which is chosen for a stable RMSE at transitions.
+    count = ["--points", str(points)] if points else []
     final = [str(gutter_filled(bin_dir, lightmap)) for lightmap in page_files(out, final_lightmap)]
     standard = [str(gutter_filled(bin_dir, lightmap)) for lightmap in page_files(out, out / "pass0.exr")]
     subprocess.run([str(bin_dir / "evaluate"), scene, final_layout, *final, *through,
                     "--compare", str(out / "atlas.gltf"), *standard,
-                    "--points", str(points), "--json", str(result), "--quiet"],
+                    *count, "--json", str(result), "--quiet"],
                    check=True, stdout=subprocess.DEVNULL)
     return load_json(result)
 
@@ -115,7 +111,7 @@ def main(argv):
         return 2
     out, bin_dir = pathlib.Path(argv[1]), pathlib.Path(argv[2])
     scene, final_layout, final_lightmap = argv[3], argv[4], argv[5]
-    points = int(argv[argv.index("--points") + 1]) if "--points" in argv else DEFAULT_POINTS
+    points = int(argv[argv.index("--points") + 1]) if "--points" in argv else None
     warp = argv[argv.index("--warp") + 1] if "--warp" in argv else None
     report = {
         "scene": scene,

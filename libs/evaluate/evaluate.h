@@ -23,7 +23,11 @@ namespace lm::evaluate {
 inline constexpr double kFarFraction = 1e-4;
 
 struct EvaluateOptions {
-  int points = 10000;  ///< N: points on the receivers
+  /// N: points on the receivers. The RMSE at transitions rests on the few
+  /// per cent of points near a shadow edge: on room.glb at 512² its ratio
+  /// moved between 0.66x and 1.13x over point sets of 20 000 and settles
+  /// (0.77-0.80x) from 80 000 on (docs/evaluate.md, step 5).
+  int points = 160000;
   int worst = 0;       ///< per layout with a lightmap, keep this many points of largest error
   ReferenceOptions reference;
 };
