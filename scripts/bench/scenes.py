@@ -1,7 +1,7 @@
 """Every scene of scenes/ (the closed-form ones too) and the two real
 ones through `scripts/lightmap` with its defaults (warp layout at the
 default cell S, one pass, direct light) at 256²: the pipeline's own report.json comparison of
-the final layout against the standard one (evaluate, 20 000 points, after
+the final layout against the standard one (evaluate, 160 000 points, after
 compose's gutter fill), and its picture, standard left and adaptive right
 (scripts/pictures' compare.png).
 """
