@@ -197,10 +197,12 @@ $(OUT)/standard.exr $(OUT)/standard.gltf &: $(call in_pages,pass0.exr) $(OUT)/at
 
 # The pictures and the report read every page (their folders from atlas-report.json).
 final_warp := $(firstword $(final_warps))
-$(OUT)/pictures.stamp: $(OUT)/final.exr $(call in_pages,pass0.exr) $(final_layout) $(final_warps) $(pictures_options) $(BIN)/preview
+$(OUT)/pictures.stamp: $(OUT)/final.exr $(call in_pages,pass0.exr) $(final_layout) $(final_warps) $(pictures_options) $(BIN)/preview \
+                       $(ROOT)/scripts/pictures
 	CAMERA='$(CAMERA)' $(STAGE) preview $(ROOT)/scripts/pictures $(OUT) $(BIN) $(SCENE) $(final_layout) $(PASSES) $(final_warp)
 	@touch $@
 
-$(OUT)/report.json: $(OUT)/final.exr $(call in_pages,pass0.exr) $(final_directs)
+$(OUT)/report.json: $(OUT)/final.exr $(call in_pages,pass0.exr) $(final_directs) $(BIN)/evaluate $(BIN)/compose \
+                    $(ROOT)/scripts/report.py
 	$(STAGE) report python3 $(ROOT)/scripts/report.py $(OUT) $(BIN) $(SCENE) $(final_layout) $(firstword $(final_directs)) \
 	  $(if $(final_warp),--warp $(final_warp)) > $@.tmp && mv $@.tmp $@
