@@ -29,14 +29,20 @@ std::vector<double> displacement_texels(const WarpGrid& warp) {
 // kept[m] = min(limit[m], min over neighbours n of kept[n] + step), in
 // floating point as well, so neither the seeds nor the order in which ties
 // are taken change a bit of it.
+// The nodes whose kept value fell are listed in damping.moved.
 void lower_kept(const WarpGrid& warp, Damping& damping, const std::vector<std::uint32_t>& lowered) {
   const std::vector<double>& d = damping.displacement;
   std::vector<double>& kept = damping.kept;
+  damping.moved.clear();
+  auto lower = [&](std::size_t n, double value) {
+    kept[n] = value;
+    damping.moved.push_back(std::uint32_t(n));
+  };
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
   for (const std::uint32_t n : lowered) {
     if (damping.limit[n] < kept[n]) {
-      kept[n] = damping.limit[n];
+      lower(n, damping.limit[n]);
       queue.push({kept[n], n});
     }
   }
@@ -57,7 +63,7 @@ void lower_kept(const WarpGrid& warp, Damping& damping, const std::vector<std::u
         const double step = largest == 0.0 ? 1.0 : length * kDampingShearTexels / largest;
         const double candidate = value + step;
         if (candidate < kept[m]) {
-          kept[m] = candidate;
+          lower(m, candidate);
           queue.push({candidate, std::uint32_t(m)});
         }
       }
@@ -97,13 +103,18 @@ bool damp_around(Damping& damping, const WarpGrid& warp, const std::vector<UvBox
   return !lowered.empty();
 }
 
+Eigen::Vector2d damped_displacement(const WarpGrid& warp, const Damping& damping, std::size_t n) {
+  const double k = damping.kept[n];
+  if (k == 1.0) return {warp.du[n], warp.dv[n]};  // bit for bit the warp's own displacement
+  return {warp.du[n] * k, warp.dv[n] * k};
+}
+
 WarpGrid damped_warp(const WarpGrid& warp, const Damping& damping) {
   WarpGrid out = warp;
   for (std::size_t n = 0; n < out.du.size(); ++n) {
-    const double k = damping.kept[n];
-    if (k == 1.0) continue;  // bit for bit the warp's own displacement
-    out.du[n] *= k;
-    out.dv[n] *= k;
+    const Eigen::Vector2d d = damped_displacement(warp, damping, n);
+    out.du[n] = d.x();
+    out.dv[n] = d.y();
   }
   return out;
 }

@@ -12,6 +12,7 @@
 // is the input's.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -45,6 +46,9 @@ struct Damping {
   std::vector<double> kept;
   /// Per node: the length of its displacement, texels.
   std::vector<double> displacement;
+  /// The nodes whose `kept` the last damp_around lowered (a node lowered
+  /// twice is listed twice): where the damped warp moved.
+  std::vector<std::uint32_t> moved;
 };
 
 /// No damping: every node keeps its whole displacement.
@@ -52,12 +56,15 @@ Damping no_damping(const WarpGrid& warp);
 
 /// Multiplies the limit of every node within one texel of a box by
 /// damping.step (to 0 once it would fall below kLeastDamping) and spreads the new limits into `kept`
-/// (from the nodes whose limit fell: the rest of `kept` is still right).
-/// Returns false when no such node had anything left to give up.
+/// (from the nodes whose limit fell: the rest of `kept` is still right),
+/// listing the nodes whose `kept` fell in damping.moved. Returns false when no such node had anything left to give up.
 bool damp_around(Damping& damping, const WarpGrid& warp, const std::vector<UvBox>& boxes);
 
 /// The warp with node n moved by kept[n] of its displacement.
 WarpGrid damped_warp(const WarpGrid& warp, const Damping& damping);
+
+/// Node n's displacement in damped_warp(warp, damping).
+Eigen::Vector2d damped_displacement(const WarpGrid& warp, const Damping& damping, std::size_t n);
 
 /// The fraction of the warp kept at old UV `uv` (bilinear in its cell).
 double kept_at(const WarpGrid& warp, const Damping& damping, const Eigen::Vector2d& uv);

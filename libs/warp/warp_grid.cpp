@@ -53,11 +53,14 @@ bool is_convex_positive(const WarpGrid& g, int i, int j) {
   return true;
 }
 
+std::pair<int, int> WarpGrid::cell_at(const Eigen::Vector2d& uv) const {
+  return {std::clamp(int(std::floor(uv.x() * width)), 0, width - 1),
+          std::clamp(int(std::floor(uv.y() * height)), 0, height - 1)};
+}
+
 Eigen::Vector2d WarpGrid::map(const Eigen::Vector2d& uv) const {
-  const double x = uv.x() * width, y = uv.y() * height;
-  const int i = std::clamp(int(std::floor(x)), 0, width - 1);
-  const int j = std::clamp(int(std::floor(y)), 0, height - 1);
-  const double s = x - i, t = y - j;
+  const auto [i, j] = cell_at(uv);
+  const double s = uv.x() * width - i, t = uv.y() * height - j;
   const std::size_t n00 = node_index(i, j), n10 = n00 + 1;
   const std::size_t n01 = n00 + std::size_t(width + 1), n11 = n01 + 1;
   const double w00 = (1 - s) * (1 - t), w10 = s * (1 - t), w01 = (1 - s) * t, w11 = s * t;
@@ -68,10 +71,8 @@ Eigen::Vector2d WarpGrid::map(const Eigen::Vector2d& uv) const {
 }
 
 Eigen::Matrix2d WarpGrid::jacobian(const Eigen::Vector2d& uv) const {
-  const double x = uv.x() * width, y = uv.y() * height;
-  const int i = std::clamp(int(std::floor(x)), 0, width - 1);
-  const int j = std::clamp(int(std::floor(y)), 0, height - 1);
-  const double s = x - i, t = y - j;
+  const auto [i, j] = cell_at(uv);
+  const double s = uv.x() * width - i, t = uv.y() * height - j;
   const Eigen::Vector2d p00 = node(i, j), p10 = node(i + 1, j), p01 = node(i, j + 1), p11 = node(i + 1, j + 1);
   Eigen::Matrix2d J;
   J.col(0) = ((1 - t) * (p10 - p00) + t * (p11 - p01)) * width;
@@ -88,12 +89,15 @@ WarpGrid identity_warp(int width, int height) {
   return g;
 }
 
+Eigen::Vector2d composed_displacement(const WarpGrid& first, const WarpGrid& then, int i, int j) {
+  const Eigen::Vector2d r = first.rest(i, j), p = then.map(first.node(i, j));
+  // A node that ends where it started stays exactly at rest.
+  return {p.x() == r.x() ? 0.0 : p.x() - r.x(), p.y() == r.y() ? 0.0 : p.y() - r.y()};
+}
+
 WarpGrid composed(const WarpGrid& first, const WarpGrid& then) {
-  return warp_of_displacements(first.width, first.height, [&](int i, int j, const Eigen::Vector2d& r) {
-    const Eigen::Vector2d p = then.map(first.node(i, j));
-    // A node that ends where it started stays exactly at rest.
-    return Eigen::Vector2d(p.x() == r.x() ? 0.0 : p.x() - r.x(), p.y() == r.y() ? 0.0 : p.y() - r.y());
-  });
+  return warp_of_displacements(first.width, first.height,
+                               [&](int i, int j, const Eigen::Vector2d&) { return composed_displacement(first, then, i, j); });
 }
 
 namespace {
@@ -102,11 +106,14 @@ double unorm16(double x) { return std::round(std::clamp(x, 0.0, 1.0) * 65535.0) 
 
 }  // namespace
 
+Eigen::Vector2d unorm16_displacement(const WarpGrid& grid, int i, int j) {
+  const Eigen::Vector2d r = grid.rest(i, j), p = grid.node(i, j);
+  return {unorm16(p.x()) - r.x(), unorm16(p.y()) - r.y()};
+}
+
 WarpGrid unorm16_warp(const WarpGrid& grid) {
-  return warp_of_displacements(grid.width, grid.height, [&](int i, int j, const Eigen::Vector2d& r) {
-    const Eigen::Vector2d p = grid.node(i, j);
-    return Eigen::Vector2d(unorm16(p.x()) - r.x(), unorm16(p.y()) - r.y());
-  });
+  return warp_of_displacements(grid.width, grid.height,
+                               [&](int i, int j, const Eigen::Vector2d&) { return unorm16_displacement(grid, i, j); });
 }
 
 void validate_warp(const WarpGrid& g, const std::string& path) {
@@ -138,11 +145,16 @@ std::vector<std::pair<int, int>> folded_cells(const WarpGrid& g) {
   return folded;
 }
 
+Eigen::Vector2d float32_displacement(const Eigen::Vector2d& rest, const Eigen::Vector2d& displacement) {
+  const Eigen::Vector2d p = rest + displacement;
+  return {stored_displacement(float(stored_as_float(p.x())), rest.x()),
+          stored_displacement(float(stored_as_float(p.y())), rest.y())};
+}
+
 WarpGrid stored_as_float32(const WarpGrid& grid) {
   return warp_of_displacements(grid.width, grid.height, [&](int i, int j, const Eigen::Vector2d& r) {
-    const Eigen::Vector2d p = grid.node(i, j);
-    return Eigen::Vector2d(stored_displacement(float(stored_as_float(p.x())), r.x()),
-                           stored_displacement(float(stored_as_float(p.y())), r.y()));
+    const std::size_t n = grid.node_index(i, j);
+    return float32_displacement(r, {grid.du[n], grid.dv[n]});
   });
 }
 

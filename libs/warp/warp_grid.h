@@ -42,6 +42,9 @@ struct WarpGrid {
     return du[n] == 0 && du[n + 1] == 0 && du[m] == 0 && du[m + 1] == 0 && dv[n] == 0 && dv[n + 1] == 0 &&
            dv[m] == 0 && dv[m + 1] == 0;
   }
+  /// The cell that map() and jacobian() use for old lightmap UV `uv`: the
+  /// one holding it, clamped to the lattice.
+  std::pair<int, int> cell_at(const Eigen::Vector2d& uv) const;
   /// Where the warp sends old lightmap UV `uv`: bilinear in its cell (cells
   /// clamped at the border, so points just outside [0, 1] extrapolate the
   /// border cell).
@@ -68,11 +71,17 @@ WarpGrid identity_warp(int width, int height);
 /// its own to be validated; where `then` is at rest it is `first` exactly.
 WarpGrid composed(const WarpGrid& first, const WarpGrid& then);
 
+/// Node (i, j)'s displacement in composed(first, then).
+Eigen::Vector2d composed_displacement(const WarpGrid& first, const WarpGrid& then, int i, int j);
+
 /// The node positions a 16-bit warp map stores, as a shader decodes them:
 /// each coordinate rounded to the nearest k / 65535 (UNORM16). Rest
 /// positions round too (i / W is rarely a k / 65535), so this is the
 /// identity only to within half a step: 1/131070 of the square.
 WarpGrid unorm16_warp(const WarpGrid& grid);
+
+/// Node (i, j)'s displacement in unorm16_warp(grid).
+Eigen::Vector2d unorm16_displacement(const WarpGrid& grid, int i, int j);
 
 /// A warp whose node (i, j) sits at f(i/W, j/H).
 template <class F>
@@ -113,6 +122,9 @@ std::vector<std::pair<int, int>> folded_cells(const WarpGrid& grid);
 /// node whose float equals its rest position's float exactly at rest (what
 /// warp_from_image reads back).
 WarpGrid stored_as_float32(const WarpGrid& grid);
+
+/// The displacement stored_as_float32 gives a node resting at `rest` and displaced by `displacement`.
+Eigen::Vector2d float32_displacement(const Eigen::Vector2d& rest, const Eigen::Vector2d& displacement);
 
 /// Texels per cell side S of `grid` on a `width` × `height` lightmap:
 /// width = S·Wc and height = S·Hc. Throws lm::Error(`path`, ...) when the

@@ -268,25 +268,44 @@ WarpedPaddingCheck::WarpedPaddingCheck(const std::vector<check::UvMesh>& layout,
     : options_(options), cells_x_(cells_x), cells_y_(cells_y) {
   if (options.width <= 0 || options.height <= 0) throw Error("internal error: a warped padding check needs the lightmap's size");
   pieces_ = border_pieces(layout, Vector2d(cells_x, cells_y), options);
+  // The pieces of each cell, for the cells around moved nodes.
+  const std::size_t cells = std::size_t(cells_x) * std::size_t(cells_y);
+  cell_offsets_.assign(cells + 1, 0);
+  auto cell_of = [&](const Piece& p) { return std::size_t(p.cell_j) * std::size_t(cells_x) + std::size_t(p.cell_i); };
+  for (const Piece& p : pieces_) ++cell_offsets_[cell_of(p) + 1];
+  for (std::size_t c = 0; c < cells; ++c) cell_offsets_[c + 1] += cell_offsets_[c];
+  cell_pieces_.resize(pieces_.size());
+  std::vector<std::size_t> next(cell_offsets_.begin(), cell_offsets_.end() - 1);
+  for (std::size_t k = 0; k < pieces_.size(); ++k) cell_pieces_[next[cell_of(pieces_[k])]++] = std::uint32_t(k);
 }
 
 WarpedPaddingCheck::~WarpedPaddingCheck() = default;
 
-std::vector<char> WarpedPaddingCheck::moved_pieces(const WarpGrid& warp) const {
-  if (last_du_.empty()) return std::vector<char>(pieces_.size(), 1);
-  std::vector<char> moved(pieces_.size(), 0);
-  for (std::size_t k = 0; k < pieces_.size(); ++k) {
-    const int i = pieces_[k].cell_i, j = pieces_[k].cell_j;
-    for (const std::size_t n : {warp.node_index(i, j), warp.node_index(i + 1, j), warp.node_index(i, j + 1),
-                                warp.node_index(i + 1, j + 1)})
-      if (warp.du[n] != last_du_[n] || warp.dv[n] != last_dv_[n]) moved[k] = 1;
+const std::vector<char>& WarpedPaddingCheck::pieces_around(const std::vector<std::uint32_t>& nodes) {
+  std::vector<char>& moved = moved_pieces_;
+  moved.assign(pieces_.size(), 0);
+  const std::size_t row = std::size_t(cells_x_) + 1;
+  for (const std::uint32_t n : nodes) {
+    const int i = int(n % row), j = int(n / row);
+    for (int cj = std::max(0, j - 1); cj <= std::min(cells_y_ - 1, j); ++cj)
+      for (int ci = std::max(0, i - 1); ci <= std::min(cells_x_ - 1, i); ++ci) {
+        const std::size_t c = std::size_t(cj) * std::size_t(cells_x_) + std::size_t(ci);
+        for (std::size_t k = cell_offsets_[c]; k < cell_offsets_[c + 1]; ++k) moved[cell_pieces_[k]] = 1;
+      }
   }
   return moved;
 }
 
 WarpedPaddingReport WarpedPaddingCheck::check(const WarpGrid& warp) {
+  return measure(warp, std::vector<char>(pieces_.size(), 1));
+}
+
+WarpedPaddingReport WarpedPaddingCheck::check(const WarpGrid& warp, const std::vector<std::uint32_t>& moved) {
+  return measured_ ? measure(warp, pieces_around(moved)) : check(warp);
+}
+
+WarpedPaddingReport WarpedPaddingCheck::measure(const WarpGrid& warp, const std::vector<char>& moved) {
   if (warp.width != cells_x_ || warp.height != cells_y_) throw Error("internal error: the warp's lattice differs from the one the padding check was built for");
-  const std::vector<char> moved = moved_pieces(warp);
   const Vector2d texels(options_.width, options_.height);
   warped_.resize(pieces_.size());
   tbb::parallel_for(std::size_t(0), pieces_.size(), [&](std::size_t k) {
@@ -312,8 +331,7 @@ WarpedPaddingReport WarpedPaddingCheck::check(const WarpGrid& warp) {
   });
   for (const auto& list : found) pairs_.insert(pairs_.end(), list.begin(), list.end());
   std::sort(pairs_.begin(), pairs_.end(), [](const Pair& x, const Pair& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
-  last_du_ = warp.du;
-  last_dv_ = warp.dv;
+  measured_ = true;
   return report();
 }
 

@@ -70,9 +70,9 @@ WarpedPaddingReport check_warped_padding(const std::vector<check::UvMesh>& layou
 
 /// The same check for a warp that changes in places between calls, as
 /// relax's damping rounds change it: the layout's borders are cut once, and
-/// each call measures again only the pieces in cells whose nodes moved since
-/// the last call (a pair of pieces that both stayed keeps its distance), with
-/// the report check_warped_padding gives.
+/// a call that is told which nodes moved since the last call measures again
+/// only the pieces in the cells around them (a pair of pieces that both
+/// stayed keeps its distance), with the report check_warped_padding gives.
 class WarpedPaddingCheck {
  public:
   /// The borders of `layout` (copied) cut at the cells of a `cells_x` × `cells_y` warp lattice.
@@ -82,8 +82,11 @@ class WarpedPaddingCheck {
   WarpedPaddingCheck(const WarpedPaddingCheck&) = delete;
   WarpedPaddingCheck& operator=(const WarpedPaddingCheck&) = delete;
 
-  /// Checks `warp`, a lattice of the size given at construction.
+  /// Checks `warp`, a lattice of the size given at construction, measuring every piece.
   WarpedPaddingReport check(const WarpGrid& warp);
+  /// Checks `warp`, whose nodes `moved` (WarpGrid::node_index) are all that
+  /// changed since the last call (the first call measures every piece).
+  WarpedPaddingReport check(const WarpGrid& warp, const std::vector<std::uint32_t>& moved);
 
   struct Piece;
 
@@ -92,7 +95,8 @@ class WarpedPaddingCheck {
     std::uint32_t a = 0, b = 0;  ///< pieces, a < b
     double distance = 0;         ///< texels, of their control triangles
   };
-  std::vector<char> moved_pieces(const WarpGrid& warp) const;
+  const std::vector<char>& pieces_around(const std::vector<std::uint32_t>& nodes);
+  WarpedPaddingReport measure(const WarpGrid& warp, const std::vector<char>& moved);
   WarpedPaddingReport report() const;
 
   WarpedPaddingOptions options_;
@@ -100,7 +104,10 @@ class WarpedPaddingCheck {
   std::vector<Piece> pieces_;
   std::vector<std::array<Eigen::Vector2d, 3>> warped_;  ///< per piece, its control triangle under the last warp
   std::vector<Pair> pairs_;                             ///< of different charts within the padding, sorted
-  std::vector<double> last_du_, last_dv_;               ///< the last warp's nodes
+  std::vector<std::size_t> cell_offsets_;               ///< pieces of cell c: cell_pieces_[offsets[c], offsets[c + 1])
+  std::vector<std::uint32_t> cell_pieces_;
+  bool measured_ = false;                               ///< whether a call measured every piece
+  std::vector<char> moved_pieces_;                      ///< per piece, reused from call to call
 };
 
 }  // namespace lm::warp

@@ -123,6 +123,14 @@ TEST(WarpedPadding, NamesTheTrianglesAndTheWarpCell) {
   EXPECT_GE(r.too_close.front().where.max().x(), 23.0 / kTexels);
 }
 
+// The nodes of `after` that differ from `before`'s.
+std::vector<std::uint32_t> moved_nodes(const WarpGrid& before, const WarpGrid& after) {
+  std::vector<std::uint32_t> moved;
+  for (std::size_t n = 0; n < after.du.size(); ++n)
+    if (after.du[n] != before.du[n] || after.dv[n] != before.dv[n]) moved.push_back(std::uint32_t(n));
+  return moved;
+}
+
 TEST(WarpedPaddingCheck, EveryCallReportsWhatAFreshCheckReports) {
   // Warps that change in places, as damping rounds change them: the
   // incremental check measures again only what moved, and must agree with a
@@ -139,7 +147,8 @@ TEST(WarpedPaddingCheck, EveryCallReportsWhatAFreshCheckReports) {
   steps.push_back(squeeze_across(1.2, 16));
   steps.push_back(squeeze_across(0.5, 16));
   for (std::size_t k = 0; k < steps.size(); ++k) {
-    const WarpedPaddingReport a = incremental.check(steps[k]), b = check_warped_padding(layout, steps[k], options);
+    const WarpedPaddingReport a = incremental.check(steps[k], k == 0 ? std::vector<std::uint32_t>{} : moved_nodes(steps[k - 1], steps[k]));
+    const WarpedPaddingReport b = check_warped_padding(layout, steps[k], options);
     ASSERT_EQ(a.too_close.size(), b.too_close.size()) << k;
     for (std::size_t p = 0; p < a.too_close.size(); ++p) {
       EXPECT_EQ(a.too_close[p].a, b.too_close[p].a) << k;
