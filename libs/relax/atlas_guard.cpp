@@ -67,13 +67,8 @@ class FoldedCells {
   // Marks for a test the cells with a corner in `nodes`, and only those.
   void mark_cells_around(const warp::WarpGrid& w, const Nodes& nodes) {
     std::fill(retest_.begin(), retest_.end(), 0);
-    const std::uint32_t row = std::uint32_t(w.width) + 1;
-    for (const std::uint32_t n : nodes) {
-      const int i = int(n % row), j = int(n / row);
-      for (int cj = std::max(0, j - 1); cj <= std::min(w.height - 1, j); ++cj)
-        for (int ci = std::max(0, i - 1); ci <= std::min(w.width - 1, i); ++ci)
-          retest_[std::size_t(cj) * std::size_t(w.width) + std::size_t(ci)] = 1;
-    }
+    for (const std::uint32_t n : nodes)
+      w.for_cells_at_node(n, [&](int i, int j) { retest_[std::size_t(j) * std::size_t(w.width) + std::size_t(i)] = 1; });
   }
   std::vector<char> folded_, retest_;  ///< per cell
 };
@@ -187,22 +182,19 @@ class DampedPass {
     const warp::WarpGrid& previous = *atlas_.previous;
     std::vector<char> taken(shipped_.du.size(), 0);
     Nodes out;
-    const std::uint32_t row = std::uint32_t(pass_.width) + 1, shipped_row = std::uint32_t(shipped_.width) + 1;
-    for (const std::uint32_t n : moved) {
-      const int i = int(n % row), j = int(n / row);
-      for (int cj = std::max(0, j - 1); cj <= std::min(pass_.height - 1, j); ++cj)
-        for (int ci = std::max(0, i - 1); ci <= std::min(pass_.width - 1, i); ++ci) {
-          const std::size_t c = std::size_t(cj) * std::size_t(pass_.width) + std::size_t(ci);
-          for (std::size_t k = cell_offsets_[c]; k < cell_offsets_[c + 1]; ++k) {
-            const std::uint32_t m = cell_nodes_[k];
-            if (taken[m]) continue;
-            taken[m] = 1;
-            const int mi = int(m % shipped_row), mj = int(m / shipped_row);
-            const Eigen::Vector2d d = warp::composed_displacement(previous, pass_, mi, mj);
-            if (move_node(shipped_, m, warp::float32_displacement(shipped_.rest(mi, mj), d))) out.push_back(m);
-          }
+    const std::uint32_t shipped_row = std::uint32_t(shipped_.width) + 1;
+    for (const std::uint32_t n : moved)
+      pass_.for_cells_at_node(n, [&](int i, int j) {
+        const std::size_t c = std::size_t(j) * std::size_t(pass_.width) + std::size_t(i);
+        for (std::size_t k = cell_offsets_[c]; k < cell_offsets_[c + 1]; ++k) {
+          const std::uint32_t m = cell_nodes_[k];
+          if (taken[m]) continue;
+          taken[m] = 1;
+          const int mi = int(m % shipped_row), mj = int(m / shipped_row);
+          const Eigen::Vector2d d = warp::composed_displacement(previous, pass_, mi, mj);
+          if (move_node(shipped_, m, warp::float32_displacement(shipped_.rest(mi, mj), d))) out.push_back(m);
         }
-    }
+      });
     return out;
   }
 

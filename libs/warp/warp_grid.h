@@ -8,6 +8,7 @@
 // the unit square.
 #pragma once
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <utility>
@@ -35,6 +36,13 @@ struct WarpGrid {
   Eigen::Vector2d node(int i, int j) const {
     const std::size_t n = node_index(i, j);
     return rest(i, j) + Eigen::Vector2d(du[n], dv[n]);
+  }
+  /// f(i, j) for every cell (i, j) with a corner at node n (up to four).
+  template <class F>
+  void for_cells_at_node(std::size_t n, F&& f) const {
+    const int i = int(n % std::size_t(width + 1)), j = int(n / std::size_t(width + 1));
+    for (int cj = std::max(0, j - 1); cj <= std::min(height - 1, j); ++cj)
+      for (int ci = std::max(0, i - 1); ci <= std::min(width - 1, i); ++ci) f(ci, cj);
   }
   /// Whether the four nodes of cell (i, j) are at rest: there the warp is the identity.
   bool is_at_rest(int i, int j) const {

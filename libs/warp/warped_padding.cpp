@@ -281,18 +281,14 @@ WarpedPaddingCheck::WarpedPaddingCheck(const std::vector<check::UvMesh>& layout,
 
 WarpedPaddingCheck::~WarpedPaddingCheck() = default;
 
-const std::vector<char>& WarpedPaddingCheck::pieces_around(const std::vector<std::uint32_t>& nodes) {
+const std::vector<char>& WarpedPaddingCheck::pieces_around(const WarpGrid& warp, const std::vector<std::uint32_t>& nodes) {
   std::vector<char>& moved = moved_pieces_;
   moved.assign(pieces_.size(), 0);
-  const std::size_t row = std::size_t(cells_x_) + 1;
-  for (const std::uint32_t n : nodes) {
-    const int i = int(n % row), j = int(n / row);
-    for (int cj = std::max(0, j - 1); cj <= std::min(cells_y_ - 1, j); ++cj)
-      for (int ci = std::max(0, i - 1); ci <= std::min(cells_x_ - 1, i); ++ci) {
-        const std::size_t c = std::size_t(cj) * std::size_t(cells_x_) + std::size_t(ci);
-        for (std::size_t k = cell_offsets_[c]; k < cell_offsets_[c + 1]; ++k) moved[cell_pieces_[k]] = 1;
-      }
-  }
+  for (const std::uint32_t n : nodes)
+    warp.for_cells_at_node(n, [&](int i, int j) {
+      const std::size_t c = std::size_t(j) * std::size_t(cells_x_) + std::size_t(i);
+      for (std::size_t k = cell_offsets_[c]; k < cell_offsets_[c + 1]; ++k) moved[cell_pieces_[k]] = 1;
+    });
   return moved;
 }
 
@@ -301,7 +297,7 @@ WarpedPaddingReport WarpedPaddingCheck::check(const WarpGrid& warp) {
 }
 
 WarpedPaddingReport WarpedPaddingCheck::check(const WarpGrid& warp, const std::vector<std::uint32_t>& moved) {
-  return measured_ ? measure(warp, pieces_around(moved)) : check(warp);
+  return measured_ ? measure(warp, pieces_around(warp, moved)) : check(warp);
 }
 
 WarpedPaddingReport WarpedPaddingCheck::measure(const WarpGrid& warp, const std::vector<char>& moved) {

@@ -95,7 +95,7 @@ class WarpedPaddingCheck {
     std::uint32_t a = 0, b = 0;  ///< pieces, a < b
     double distance = 0;         ///< texels, of their control triangles
   };
-  const std::vector<char>& pieces_around(const std::vector<std::uint32_t>& nodes);
+  const std::vector<char>& pieces_around(const WarpGrid& warp, const std::vector<std::uint32_t>& nodes);
   WarpedPaddingReport measure(const WarpGrid& warp, const std::vector<char>& moved);
   WarpedPaddingReport report() const;
 
