@@ -66,12 +66,16 @@ Vector2d inverse_bilinear(const Vector2d (&c)[4], const Vector2d& p) {
 }
 
 WarpInverse::WarpInverse(const WarpGrid& warp) : warp_(warp), buckets_x_(warp.width), buckets_y_(warp.height) {
+  nodes_.reserve(warp.du.size());
+  for (int j = 0; j <= warp.height; ++j)
+    for (int i = 0; i <= warp.width; ++i) nodes_.push_back(warp.node(i, j));
   // Each cell goes into every bucket its node box touches: a counting pass, then a filling pass.
   std::vector<Eigen::Array4i> ranges(std::size_t(warp.width) * std::size_t(warp.height));
   for (int j = 0; j < warp.height; ++j) {
     for (int i = 0; i < warp.width; ++i) {
-      Vector2d lo = warp.node(i, j), hi = lo;
-      for (const Vector2d& n : {warp.node(i + 1, j), warp.node(i + 1, j + 1), warp.node(i, j + 1)}) {
+      const Quad c = corners(i, j);
+      Vector2d lo = c.corner[0], hi = lo;
+      for (const Vector2d& n : c.corner) {
         lo = lo.cwiseMin(n);
         hi = hi.cwiseMax(n);
       }
@@ -96,25 +100,36 @@ WarpInverse::WarpInverse(const WarpGrid& warp) : warp_(warp), buckets_x_(warp.wi
   }
 }
 
+WarpInverse::Quad WarpInverse::corners(int i, int j) const {
+  const std::size_t n = warp_.node_index(i, j), m = n + std::size_t(warp_.width + 1);
+  return {{nodes_[n], nodes_[n + 1], nodes_[m + 1], nodes_[m]}};
+}
+
 WarpInverse::Location WarpInverse::locate(const Vector2d& warped) const {
   const int bx = std::clamp(int(std::floor(warped.x() * buckets_x_)), 0, buckets_x_ - 1);
   const int by = std::clamp(int(std::floor(warped.y() * buckets_y_)), 0, buckets_y_ - 1);
   const std::size_t b = std::size_t(by) * std::size_t(buckets_x_) + std::size_t(bx);
   // The first cell that holds the point; failing that (a point on a border,
   // lost to rounding), the one it lies least outside of, clamped into it.
+  // Only cells that may hold it are inverted: the cell that does always
+  // passes may_contain, unless rounding in a sliver of a cell loses it, and
+  // then every cell of the bucket is tried.
   Location best;
   double best_outside = std::numeric_limits<double>::infinity();
-  for (int k = offsets_[b]; k < offsets_[b + 1]; ++k) {
-    const int i = cells_[std::size_t(k)] % warp_.width, j = cells_[std::size_t(k)] / warp_.width;
-    const Vector2d corners[4] = {warp_.node(i, j), warp_.node(i + 1, j), warp_.node(i + 1, j + 1), warp_.node(i, j + 1)};
-    if (!may_contain(corners, warped) && best_outside < std::numeric_limits<double>::infinity()) continue;
-    const Vector2d st = inverse_bilinear(corners, warped);
-    const double outside = outside_by(st);
-    if (outside < best_outside) {
-      best_outside = outside;
-      best = {i, j, st};
-      if (outside == 0) break;
+  for (const bool only_candidates : {true, false}) {
+    for (int k = offsets_[b]; k < offsets_[b + 1]; ++k) {
+      const int i = cells_[std::size_t(k)] % warp_.width, j = cells_[std::size_t(k)] / warp_.width;
+      const Quad c = corners(i, j);
+      if (only_candidates && !may_contain(c.corner, warped)) continue;
+      const Vector2d st = inverse_bilinear(c.corner, warped);
+      const double outside = outside_by(st);
+      if (outside < best_outside) {
+        best_outside = outside;
+        best = {i, j, st};
+        if (outside == 0) break;
+      }
     }
+    if (best_outside < std::numeric_limits<double>::infinity()) break;
   }
   best.st = best.st.cwiseMax(0.0).cwiseMin(1.0);
   return best;

@@ -42,9 +42,15 @@ class WarpInverse {
     Eigen::Vector2d st{0, 0};
   };
   Location locate(const Eigen::Vector2d& warped) const;
+  /// The nodes of cell (i, j), counter-clockwise from (i, j).
+  struct Quad {
+    Eigen::Vector2d corner[4];
+  };
+  Quad corners(int i, int j) const;
   Eigen::Vector2d old_uv(const Location& location) const;
 
   const WarpGrid& warp_;
+  std::vector<Eigen::Vector2d> nodes_;  ///< warp_.node(i, j) at warp_.node_index(i, j)
   int buckets_x_ = 0, buckets_y_ = 0;
   std::vector<int> offsets_;  ///< bucket b holds cells_[offsets_[b] .. offsets_[b + 1])
   std::vector<int> cells_;    ///< cell j·width + i, ascending within a bucket
