@@ -15,34 +15,58 @@ using Eigen::Vector2d;
 
 namespace {
 
-// Whether the closed texel square [x, x+1]×[y, y+1] and the convex polygon
-// p[0 .. n) (texel units, counter-clockwise or clockwise; one or two points
-// for a degenerate one) overlap with positive area or the polygon's interior
-// crosses the square: the separating axis test over the square's axes and
-// the polygon's edges (a two-point polygon has one edge).
-bool convex_overlaps_texel(const Vector2d* p, std::size_t n, int x, int y) {
-  const Vector2d lo(x, y), hi(x + 1, y + 1);
-  Vector2d plo = p[0], phi = p[0];
-  for (std::size_t k = 1; k < n; ++k) plo = plo.cwiseMin(p[k]), phi = phi.cwiseMax(p[k]);
-  if (phi.x() <= lo.x() || plo.x() >= hi.x() || phi.y() <= lo.y() || plo.y() >= hi.y()) return false;
-  for (std::size_t i = 0; i + (n > 2 ? 0 : 1) < n; ++i) {
-    const Vector2d e = p[(i + 1) % n] - p[i];
-    const Vector2d axis(-e.y(), e.x());
-    if (axis.squaredNorm() == 0.0) continue;
-    double poly_lo = std::numeric_limits<double>::infinity(), poly_hi = -poly_lo;
-    for (std::size_t k = 0; k < n; ++k) poly_lo = std::min(poly_lo, axis.dot(p[k])), poly_hi = std::max(poly_hi, axis.dot(p[k]));
-    const double centre = axis.dot(0.5 * (lo + hi));
-    const double half = 0.5 * (std::abs(axis.x()) + std::abs(axis.y()));
-    if (poly_hi <= centre - half || poly_lo >= centre + half) return false;
+// The separating axis test of a convex polygon against texel squares, with
+// what depends only on the polygon computed once: the closed texel square
+// [x, x+1]×[y, y+1] and the polygon overlap with positive area, or the
+// polygon's interior crosses the square, unless the polygon's box or its
+// extent along an edge's normal (a two-point polygon has one edge) leaves
+// the square's.
+class ConvexTexelTest {
+ public:
+  /// The polygon p[0 .. n) in texel units, counter-clockwise or clockwise;
+  /// one or two points for a degenerate one.
+  ConvexTexelTest(const Vector2d* p, std::size_t n) : lo_(p[0]), hi_(p[0]) {
+    for (std::size_t k = 1; k < n; ++k) lo_ = lo_.cwiseMin(p[k]), hi_ = hi_.cwiseMax(p[k]);
+    for (std::size_t i = 0; i + (n > 2 ? 0 : 1) < n; ++i) {
+      const Vector2d e = p[(i + 1) % n] - p[i];
+      Axis a{Vector2d(-e.y(), e.x()), std::numeric_limits<double>::infinity(), 0, 0};
+      if (a.normal.squaredNorm() == 0.0) continue;
+      a.hi = -a.lo;
+      for (std::size_t k = 0; k < n; ++k) a.lo = std::min(a.lo, a.normal.dot(p[k])), a.hi = std::max(a.hi, a.normal.dot(p[k]));
+      a.half = 0.5 * (std::abs(a.normal.x()) + std::abs(a.normal.y()));
+      axes_.push_back(a);
+    }
   }
-  return true;
-}
+
+  bool overlaps(int x, int y) const {
+    const Vector2d lo(x, y), hi(x + 1, y + 1);
+    if (hi_.x() <= lo.x() || lo_.x() >= hi.x() || hi_.y() <= lo.y() || lo_.y() >= hi.y()) return false;
+    for (const Axis& a : axes_) {
+      const double centre = a.normal.dot(0.5 * (lo + hi));
+      if (a.hi <= centre - a.half || a.lo >= centre + a.half) return false;
+    }
+    return true;
+  }
+
+  /// The polygon's box.
+  const Vector2d& lo() const { return lo_; }
+  const Vector2d& hi() const { return hi_; }
+
+ private:
+  struct Axis {
+    Vector2d normal;  ///< an edge turned by 90°
+    double lo, hi;    ///< the polygon's extent along it
+    double half;      ///< half a texel square's extent along it
+  };
+  Vector2d lo_, hi_;
+  std::vector<Axis> axes_;
+};
 
 }  // namespace
 
 bool triangle_overlaps_texel(const Vector2d& a, const Vector2d& b, const Vector2d& c, int x, int y) {
   const Vector2d v[3] = {a, b, c};
-  return convex_overlaps_texel(v, 3, x, y);
+  return ConvexTexelTest(v, 3).overlaps(x, y);
 }
 
 namespace {
@@ -74,7 +98,8 @@ bool slab_extent(const Vector2d (&v)[3], double y0, double& lo, double& hi, doub
 // width-texel lightmap that the triangle v (texel units) overlaps.
 template <typename Visit>
 void visit_overlaps(const Vector2d (&v)[3], int width, int row_begin, int row_end, Visit visit) {
-  const Vector2d lo = v[0].cwiseMin(v[1]).cwiseMin(v[2]), hi = v[0].cwiseMax(v[1]).cwiseMax(v[2]);
+  const ConvexTexelTest triangle(v, 3);
+  const Vector2d lo = triangle.lo(), hi = triangle.hi();
   const int y0 = std::max(row_begin, int(std::floor(lo.y())) - 1);
   const int y1 = std::min(row_end - 1, int(std::floor(hi.y())));
   for (int y = y0; y <= y1; ++y) {
@@ -85,7 +110,7 @@ void visit_overlaps(const Vector2d (&v)[3], int width, int row_begin, int row_en
       // Columns strictly inside the slab's span overlap when the slab piece has height;
       // the ends (and flat pieces) take the exact test.
       const bool inside = slab_height > 0 && x > xlo && x + 1 < xhi;
-      if (inside || triangle_overlaps_texel(v[0], v[1], v[2], x, y)) visit(y * width + x);
+      if (inside || triangle.overlaps(x, y)) visit(y * width + x);
     }
   }
 }
@@ -163,14 +188,12 @@ std::vector<int> warped_texels(const Geometry& g, int t, int width, int height, 
   warp::for_each_image_piece(warp, g.UV[std::size_t(f[0])], g.UV[std::size_t(f[1])], g.UV[std::size_t(f[2])],
                              [&](const std::vector<Vector2d>& hull) {
                                piece.clear();
-                               Vector2d lo = hull[0].cwiseProduct(scale), hi = lo;
-                               for (const Vector2d& v : hull) {
-                                 piece.push_back(v.cwiseProduct(scale));
-                                 lo = lo.cwiseMin(piece.back()), hi = hi.cwiseMax(piece.back());
-                               }
+                               for (const Vector2d& v : hull) piece.push_back(v.cwiseProduct(scale));
+                               const ConvexTexelTest test(piece.data(), piece.size());
+                               const Vector2d lo = test.lo(), hi = test.hi();
                                for (int y = std::max(0, int(std::floor(lo.y())) - 1); y <= std::min(height - 1, int(std::floor(hi.y()))); ++y)
                                  for (int x = std::max(0, int(std::floor(lo.x())) - 1); x <= std::min(width - 1, int(std::floor(hi.x()))); ++x)
-                                   if (convex_overlaps_texel(piece.data(), piece.size(), x, y)) texels.push_back(y * width + x);
+                                   if (test.overlaps(x, y)) texels.push_back(y * width + x);
                              });
   std::sort(texels.begin(), texels.end());
   texels.erase(std::unique(texels.begin(), texels.end()), texels.end());
