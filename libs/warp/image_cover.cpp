@@ -13,9 +13,9 @@ double cross(const Vector2d& o, const Vector2d& a, const Vector2d& b) {
 }
 
 // Sutherland–Hodgman: the part of `polygon` with coordinate `axis` on the
-// `keep_below` side of `line` (inclusive).
-std::vector<Vector2d> clip(const std::vector<Vector2d>& polygon, int axis, double line, bool keep_below) {
-  std::vector<Vector2d> out;
+// `keep_below` side of `line` (inclusive), into `out`.
+void clip(const std::vector<Vector2d>& polygon, int axis, double line, bool keep_below, std::vector<Vector2d>& out) {
+  out.clear();
   auto inside = [&](const Vector2d& p) { return keep_below ? p[axis] <= line : p[axis] >= line; };
   for (std::size_t k = 0; k < polygon.size(); ++k) {
     const Vector2d& p = polygon[k];
@@ -28,7 +28,14 @@ std::vector<Vector2d> clip(const std::vector<Vector2d>& polygon, int axis, doubl
       out.push_back(x);
     }
   }
-  return out;
+}
+
+// The part of `polygon` between lines `line` and `line` + 1 of coordinate
+// `axis`, into `out` (`scratch` holds the first cut).
+void clip_to_slab(const std::vector<Vector2d>& polygon, int axis, int line, std::vector<Vector2d>& scratch,
+                  std::vector<Vector2d>& out) {
+  clip(polygon, axis, line, false, scratch);
+  clip(scratch, axis, line + 1, true, out);
 }
 
 // Whether the segment p → q runs along a line of cell (i, j) (lattice units).
@@ -42,12 +49,18 @@ bool on_cell_line(const Vector2d& p, const Vector2d& q, int i, int j) {
 
 }  // namespace
 
-std::vector<Vector2d> convex_hull(std::vector<Vector2d> points) {
+namespace {
+
+// convex_hull of `points` (which it sorts) into `hull`.
+void hull_into(std::vector<Vector2d>& points, std::vector<Vector2d>& hull) {
   std::sort(points.begin(), points.end(),
             [](const Vector2d& a, const Vector2d& b) { return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y(); });
   points.erase(std::unique(points.begin(), points.end()), points.end());
-  if (points.size() < 3) return points;
-  std::vector<Vector2d> hull(2 * points.size());
+  if (points.size() < 3) {
+    hull = points;
+    return;
+  }
+  hull.resize(2 * points.size());
   std::size_t k = 0;
   for (const Vector2d& p : points) {  // lower chain
     while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
@@ -58,6 +71,13 @@ std::vector<Vector2d> convex_hull(std::vector<Vector2d> points) {
     hull[k++] = points[i];
   }
   hull.resize(k - 1);
+}
+
+}  // namespace
+
+std::vector<Vector2d> convex_hull(std::vector<Vector2d> points) {
+  std::vector<Vector2d> hull;
+  hull_into(points, hull);
   return hull;
 }
 
@@ -69,24 +89,28 @@ void for_each_image_piece(const WarpGrid& warp, const Vector2d& a, const Vector2
   const Vector2d hi = triangle[0].cwiseMax(triangle[1]).cwiseMax(triangle[2]);
   const int i0 = std::clamp(int(std::floor(lo.x())), 0, warp.width - 1), i1 = std::clamp(int(std::floor(hi.x())), 0, warp.width - 1);
   const int j0 = std::clamp(int(std::floor(lo.y())), 0, warp.height - 1), j1 = std::clamp(int(std::floor(hi.y())), 0, warp.height - 1);
+  // Buffers reused from cell to cell: a triangle crosses many.
+  std::vector<Vector2d> row, part, scratch, mapped, points, hull;
   for (int j = j0; j <= j1; ++j) {
     // The triangle's row of cells first, then each cell of it.
-    const std::vector<Vector2d> row = clip(clip(triangle, 1, j, false), 1, j + 1, true);
+    clip_to_slab(triangle, 1, j, scratch, row);
     if (row.empty()) continue;
     for (int i = i0; i <= i1; ++i) {
-      const std::vector<Vector2d> part = clip(clip(row, 0, i, false), 0, i + 1, true);
+      clip_to_slab(row, 0, i, scratch, part);
       if (part.empty()) continue;
-      std::vector<Vector2d> points;
       const bool rest = warp.is_at_rest(i, j);
+      mapped.clear();
+      for (const Vector2d& p : part) mapped.push_back(rest ? p.cwiseQuotient(lattice) : warp.in_cell(i, j, p));
+      points.clear();
       for (std::size_t k = 0; k < part.size(); ++k) {
-        const Vector2d& p = part[k];
-        const Vector2d& q = part[(k + 1) % part.size()];
-        points.push_back(rest ? p.cwiseQuotient(lattice) : warp.in_cell(i, j, p));
+        const std::size_t next = (k + 1) % part.size();
+        points.push_back(mapped[k]);
         // A quadratic arc through B(p), B(m), B(q) has its control point at 2 B(m) - (B(p) + B(q)) / 2.
-        if (!rest && !on_cell_line(p, q, i, j))
-          points.push_back(2 * warp.in_cell(i, j, 0.5 * (p + q)) - 0.5 * (warp.in_cell(i, j, p) + warp.in_cell(i, j, q)));
+        if (!rest && !on_cell_line(part[k], part[next], i, j))
+          points.push_back(2 * warp.in_cell(i, j, 0.5 * (part[k] + part[next])) - 0.5 * (mapped[k] + mapped[next]));
       }
-      piece(convex_hull(std::move(points)));
+      hull_into(points, hull);
+      piece(hull);
     }
   }
 }
