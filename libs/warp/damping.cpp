@@ -109,10 +109,9 @@ WarpGrid damped_warp(const WarpGrid& warp, const Damping& damping) {
 }
 
 double kept_at(const WarpGrid& warp, const Damping& damping, const Eigen::Vector2d& uv) {
-  const double x = uv.x() * warp.width, y = uv.y() * warp.height;
-  const int i = std::clamp(int(std::floor(x)), 0, warp.width - 1);
-  const int j = std::clamp(int(std::floor(y)), 0, warp.height - 1);
-  const double s = std::clamp(x - i, 0.0, 1.0), t = std::clamp(y - j, 0.0, 1.0);
+  const WarpGrid::CellPoint c = warp.cell_at(uv);
+  const int i = c.i, j = c.j;
+  const double s = std::clamp(c.s, 0.0, 1.0), t = std::clamp(c.t, 0.0, 1.0);
   const auto k = [&](int a, int b) { return damping.kept[warp.node_index(i + a, j + b)]; };
   // Equal corners give their value exactly (the weights need not sum to exactly 1).
   if (k(0, 0) == k(1, 0) && k(0, 0) == k(0, 1) && k(0, 0) == k(1, 1)) return k(0, 0);

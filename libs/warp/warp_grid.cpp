@@ -53,11 +53,15 @@ bool is_convex_positive(const WarpGrid& g, int i, int j) {
   return true;
 }
 
-Eigen::Vector2d WarpGrid::map(const Eigen::Vector2d& uv) const {
+WarpGrid::CellPoint WarpGrid::cell_at(const Eigen::Vector2d& uv) const {
   const double x = uv.x() * width, y = uv.y() * height;
   const int i = std::clamp(int(std::floor(x)), 0, width - 1);
   const int j = std::clamp(int(std::floor(y)), 0, height - 1);
-  const double s = x - i, t = y - j;
+  return {i, j, x - i, y - j};
+}
+
+Eigen::Vector2d WarpGrid::map(const Eigen::Vector2d& uv) const {
+  const auto [i, j, s, t] = cell_at(uv);
   const std::size_t n00 = node_index(i, j), n10 = n00 + 1;
   const std::size_t n01 = n00 + std::size_t(width + 1), n11 = n01 + 1;
   const double w00 = (1 - s) * (1 - t), w10 = s * (1 - t), w01 = (1 - s) * t, w11 = s * t;
@@ -68,10 +72,7 @@ Eigen::Vector2d WarpGrid::map(const Eigen::Vector2d& uv) const {
 }
 
 Eigen::Matrix2d WarpGrid::jacobian(const Eigen::Vector2d& uv) const {
-  const double x = uv.x() * width, y = uv.y() * height;
-  const int i = std::clamp(int(std::floor(x)), 0, width - 1);
-  const int j = std::clamp(int(std::floor(y)), 0, height - 1);
-  const double s = x - i, t = y - j;
+  const auto [i, j, s, t] = cell_at(uv);
   const Eigen::Vector2d p00 = node(i, j), p10 = node(i + 1, j), p01 = node(i, j + 1), p11 = node(i + 1, j + 1);
   Eigen::Matrix2d J;
   J.col(0) = ((1 - t) * (p10 - p00) + t * (p11 - p01)) * width;

@@ -42,9 +42,17 @@ struct WarpGrid {
     return du[n] == 0 && du[n + 1] == 0 && du[m] == 0 && du[m + 1] == 0 && dv[n] == 0 && dv[n + 1] == 0 &&
            dv[m] == 0 && dv[m + 1] == 0;
   }
-  /// Where the warp sends old lightmap UV `uv`: bilinear in its cell (cells
-  /// clamped at the border, so points just outside [0, 1] extrapolate the
-  /// border cell).
+  /// A point of the lattice: cell (i, j) and the parameters (s, t) in it.
+  struct CellPoint {
+    int i = 0, j = 0;
+    double s = 0, t = 0;
+  };
+  /// The cell that holds old lightmap UV `uv` and `uv`'s parameters in it:
+  /// cells clamped at the border, so (s, t) leaves [0, 1]² just outside the
+  /// square.
+  CellPoint cell_at(const Eigen::Vector2d& uv) const;
+  /// Where the warp sends old lightmap UV `uv`: bilinear in its cell
+  /// (cell_at, so points just outside [0, 1] extrapolate the border cell).
   Eigen::Vector2d map(const Eigen::Vector2d& uv) const;
   /// The bilinear map of cell (i, j) at `x`, a point in lattice units (cell
   /// (i, j) spans [i, i+1] × [j, j+1]) in or on the cell: the blend of the
