@@ -1,6 +1,7 @@
 """The baker's speed: bake time and rays per second against a bare Embree
 loop replaying the same rays, 1 → 2 threads, the early exit's time and
-error, and what textured albedo costs the indirect bake.
+error, what textured albedo costs the indirect bake, and what baking
+through a warp costs on a real scene.
 
 `bench_bake` (Google Benchmark, scripts/bench/bake/) bakes a floor (8 m,
 4608 triangles) with three boxes, lit by a point light (hard shadows) or an
@@ -12,7 +13,20 @@ and bare loop interleaved, so both see the same load) and the tables take
 the medians; all ratios come from one run. The albedo cases bake a 4 m
 room's indirect light at 128² (64 paths, 2 bounces, 1 thread) whose walls
 and floor carry a 1024² texture of random colours tiled 8×.
+
+The warped bake times `bake` on living_room.glb at 1024² (the real
+scene, 1 thread, direct light, 64 samples) plain and through the warp the
+pipeline relaxes for it (its defaults: one pass, S = 2), the two
+interleaved --repetitions times; `--baseline DIR` times another build's
+`bake` (e.g. main's build/bin) in the same run, interleaved with this one,
+and checks that both write the same bytes.
 """
+import pathlib
+import resource
+import statistics
+import subprocess
+import time
+
 import benchlib
 from benchlib import markdown_table, met, span
 
@@ -22,8 +36,14 @@ SCENE = {"0": "hard (point light)", "1": "soft (area light)"}
 VALIDITY = {"0": "every ray", "1": "skips (default)"}
 
 
+WARPED_SCENE = benchlib.SCENES / "real" / "living_room.glb"
+
+
 def add_arguments(parser):
     parser.add_argument("--repetitions", type=int, help="runs of every case (default 5, --quick 1)")
+    parser.add_argument("--baseline", type=pathlib.Path, metavar="DIR",
+                        help="another build's tools (e.g. main's build/bin): its warped bake timed beside this one")
+    parser.add_argument("--warped-only", action="store_true", help="only the warped bake")
 
 
 def cases(data):
@@ -136,15 +156,81 @@ def summary(rows):
     return out
 
 
+def timed_bake(program, atlas, out, warp=None):
+    """(CPU s, wall s) of one `bake` of `atlas` at 1 thread into `out`, through `warp` when given. argv[0] is
+    `bake` whichever build runs, so that equal lightmaps are equal files."""
+    command = ["bake", atlas, "-o", out, "--threads", "1", "--quiet"] + (["--warp", warp] if warp else [])
+    before, started = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
+    done = subprocess.run([str(c) for c in command], executable=str(program), capture_output=True, text=True)
+    wall, after = time.perf_counter() - started, resource.getrusage(resource.RUSAGE_CHILDREN)
+    if done.returncode != 0:
+        raise benchlib.ToolFailure(benchlib.first_error_line(done.stderr, f"bake exited with {done.returncode}"))
+    return after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime, wall
+
+
+def warped_bake(ctx, builds, repetitions):
+    """Per build (label → bin folder): median CPU and wall s of the plain and the warped bake, and whether its
+    lightmaps are the first build's bytes."""
+    resolution = 256 if ctx.quick else 1024
+    pipeline = benchlib.Pipeline(ctx, WARPED_SCENE, ctx.work / f"warped-{resolution}", resolution)
+    stop = pipeline.make(pipeline.warp(1).name)
+    if stop:
+        raise benchlib.ToolFailure(f"living_room at {resolution}²: {stop}")
+    atlas, warp = pipeline.mesh(0), pipeline.warp(1)
+    times = {(label, mode): [] for label in builds for mode in ("plain", "warped")}
+    for _ in range(repetitions):
+        for label, folder in builds.items():
+            for mode in ("plain", "warped"):
+                out = ctx.work / f"warped-{resolution}-{label}-{mode}.exr"
+                times[(label, mode)].append(timed_bake(folder / "bake", atlas, out, warp if mode == "warped" else None))
+    first = next(iter(builds))
+    rows = {}
+    for label in builds:
+        same = all((ctx.work / f"warped-{resolution}-{label}-{m}.exr").read_bytes() ==
+                   (ctx.work / f"warped-{resolution}-{first}-{m}.exr").read_bytes() for m in ("plain", "warped"))
+        rows[label] = {mode: [statistics.median(t[k] for t in times[(label, mode)]) for k in (0, 1)]
+                       for mode in ("plain", "warped")} | {"same": same}
+    return resolution, rows
+
+
+def warped_table(resolution, rows):
+    body = [[label, f"{r['plain'][0]:.3f}", f"{r['warped'][0]:.3f}", f"{r['warped'][0] / r['plain'][0]:.2f}×",
+             f"{r['plain'][1]:.3f}", f"{r['warped'][1]:.3f}", "yes" if r["same"] else "no"]
+            for label, r in rows.items()]
+    return markdown_table([f"bake, living_room {resolution}², 1 thread", "plain CPU s", "warped CPU s",
+                           "warped / plain (CPU)", "plain wall s", "warped wall s",
+                           "same bytes as the first row"], body)
+
+
+def warped_summary(resolution, rows):
+    def ratio(r):
+        return f"{r['warped'][0] / r['plain'][0]:.2f}×"
+
+    this = rows["this build"]
+    figure = ratio(this) + (f" (baseline build {ratio(rows['baseline'])})" if "baseline" in rows else "")
+    out = [[f"living_room {resolution}², S = {benchlib.DEFAULT_CELL}: bake --warp over the plain bake, CPU, 1 thread",
+            figure, "", "–"]]
+    if "baseline" in rows:
+        out.append(["the same lightmap bytes as the baseline build (plain and warped)", "yes" if this["same"] else "no",
+                    "yes", met(this["same"])])
+    return out
+
+
 def run(ctx, options):
     repetitions = options.repetitions or (1 if ctx.quick else 5)
+    builds = ({"baseline": options.baseline.resolve()} if options.baseline else {}) | {"this build": ctx.bin}
+    resolution, warped = warped_bake(ctx, builds, repetitions)
+    warped_section = ["## Warped bake", f"Medians of {repetitions} runs, interleaved.", warped_table(resolution, warped)]
+    if options.warped_only:
+        return warped_summary(resolution, warped), "\n\n".join(
+            [__doc__.split("\n\n")[-1].strip()] + warped_section) + "\n"
     flags = [f"--benchmark_repetitions={repetitions}", "--benchmark_enable_random_interleaving=true"]
     bake = cases(benchlib.google_benchmark(ctx.tool("bench_bake"), "--benchmark_filter=^BM_(Bake|Bare|EarlyExit)",
                                            *flags))
     albedo = cases(benchlib.google_benchmark(ctx.tool("bench_bake"), "--benchmark_filter=^BM_Albedo", *flags))
-    return summary(bake), "\n\n".join([
+    return summary(bake) + warped_summary(resolution, warped), "\n\n".join([
         __doc__.split("\n\n", 1)[1].strip(), f"Medians of {repetitions} runs of each case.",
         "## Rays per second against the bare Embree loop", rays_table(bake),
         "## 1 → 2 threads", threads_table(bake),
         "## Early exit", early_exit_table(bake),
-        "## Albedo in the indirect bake", albedo_table(albedo)]) + "\n"
+        "## Albedo in the indirect bake", albedo_table(albedo)] + warped_section) + "\n"
