@@ -172,6 +172,33 @@ bool is_at_rest_under(const Geometry& g, int t, const warp::WarpGrid& warp) {
   return true;
 }
 
+// The distinct texels among `found` ((x, y), repeated where pieces meet) as
+// ascending indices y·width + x: marked within each row's span of x, so the
+// cost follows the rows the texels lie in, not their box (a sliver across
+// the lightmap has a large one).
+std::vector<int> distinct_texels(const std::vector<Eigen::Vector2i>& found, int width) {
+  std::vector<int> texels;
+  if (found.empty()) return texels;
+  int y0 = found[0].y(), y1 = y0;
+  for (const Eigen::Vector2i& p : found) y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+  std::vector<int> x0(std::size_t(y1 - y0 + 1), std::numeric_limits<int>::max()), x1(x0.size(), -1);
+  for (const Eigen::Vector2i& p : found) {
+    const auto row = std::size_t(p.y() - y0);
+    x0[row] = std::min(x0[row], p.x()), x1[row] = std::max(x1[row], p.x());
+  }
+  std::vector<std::size_t> start(x0.size() + 1, 0);  // row r's marks at [start[r], start[r + 1])
+  for (std::size_t r = 0; r < x0.size(); ++r) start[r + 1] = start[r] + std::size_t(std::max(0, x1[r] - x0[r] + 1));
+  std::vector<char> marked(start.back(), 0);
+  for (const Eigen::Vector2i& p : found) {
+    const auto row = std::size_t(p.y() - y0);
+    marked[start[row] + std::size_t(p.x() - x0[row])] = 1;
+  }
+  for (std::size_t r = 0; r < x0.size(); ++r)
+    for (std::size_t k = start[r]; k < start[r + 1]; ++k)
+      if (marked[k]) texels.push_back((y0 + int(r)) * width + x0[r] + int(k - start[r]));
+  return texels;
+}
+
 // The texels the warp's image of receiver triangle t overlaps, ascending:
 // those its convex pieces overlap.
 std::vector<int> warped_texels(const Geometry& g, int t, int width, int height, const warp::WarpGrid& warp) {
@@ -185,6 +212,7 @@ std::vector<int> warped_texels(const Geometry& g, int t, int width, int height, 
   const Eigen::Vector3i& f = g.F[std::size_t(t)];
   const Vector2d scale(width, height);
   std::vector<Vector2d> piece;
+  std::vector<Eigen::Vector2i> found;
   warp::for_each_image_piece(warp, g.UV[std::size_t(f[0])], g.UV[std::size_t(f[1])], g.UV[std::size_t(f[2])],
                              [&](const std::vector<Vector2d>& hull) {
                                piece.clear();
@@ -193,11 +221,9 @@ std::vector<int> warped_texels(const Geometry& g, int t, int width, int height, 
                                const Vector2d lo = test.lo(), hi = test.hi();
                                for (int y = std::max(0, int(std::floor(lo.y())) - 1); y <= std::min(height - 1, int(std::floor(hi.y()))); ++y)
                                  for (int x = std::max(0, int(std::floor(lo.x())) - 1); x <= std::min(width - 1, int(std::floor(hi.x()))); ++x)
-                                   if (test.overlaps(x, y)) texels.push_back(y * width + x);
+                                   if (test.overlaps(x, y)) found.emplace_back(x, y);
                              });
-  std::sort(texels.begin(), texels.end());
-  texels.erase(std::unique(texels.begin(), texels.end()), texels.end());
-  return texels;
+  return distinct_texels(found, width);
 }
 
 // Barycentrics (b1, b2) of the point of triangle t nearest to `q` in UV

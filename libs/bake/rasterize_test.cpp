@@ -1,5 +1,6 @@
 #include "bake/rasterize.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -7,6 +8,7 @@
 
 #include "bake/test_scenes.h"
 #include "core/random.h"
+#include "warp/warp_grid.h"
 
 namespace lm::bake {
 namespace {
@@ -97,6 +99,50 @@ Geometry diagonal_triangle() {
   const int m = test::add_material(scene, Vector3d(1, 1, 1));
   test::add_mesh(scene, {{0, 0, 0}, {0.9, 0, 0}, {0, 0.9, 0}}, {{0, 1, 2}}, {{0, 0}, {0.9, 0}, {0, 0.9}}, m);
   return flatten_scene(scene, "test");
+}
+
+// A fan of 12 triangles about the middle of the atlas and a needle from
+// corner to corner (its box is the whole lightmap), UVs = world (x, y).
+Geometry fan_and_needle() {
+  lm::scene::Scene scene;
+  const int m = test::add_material(scene, Vector3d(1, 1, 1));
+  std::vector<Vector3d> V{{0.5, 0.5, 0}};
+  std::vector<Eigen::Vector3i> F;
+  for (int k = 0; k < 12; ++k) {
+    V.emplace_back(0.5 + 0.4 * std::cos(k * M_PI / 6), 0.5 + 0.4 * std::sin(k * M_PI / 6), 0);
+    F.emplace_back(0, 1 + k, 1 + (k + 1) % 12);
+  }
+  V.insert(V.end(), {{0.02, 0.03, 0}, {0.97, 0.95, 0}, {0.97, 0.953, 0}});
+  F.emplace_back(13, 14, 15);
+  std::vector<Vector2d> UV;
+  for (const Vector3d& v : V) UV.push_back(v.head<2>());
+  test::add_mesh(scene, V, F, UV, m);
+  return flatten_scene(scene, "test");
+}
+
+TEST(Rasterize, WarpedCoverHoldsEveryTexelATriangleImageReachesOnceInOrder) {
+  const Geometry g = fan_and_needle();
+  const warp::WarpGrid warp = warp::warp_from_function(16, 16, [](const Vector2d& p) {
+    const double bump = std::sin(M_PI * p.x()) * std::sin(M_PI * p.y());
+    return Vector2d(p.x() + 0.06 * bump * std::cos(5 * p.y()), p.y() + 0.06 * bump * std::sin(4 * p.x()));
+  });
+  warp::validate_warp(warp, "swirl");
+  const TexelCover cover = rasterize(g, 64, 64, warp);
+  for (int texel = 0; texel < cover.texel_count(); ++texel) {
+    const auto [first, last] = cover.triangles_of(texel);
+    for (const int* t = first; t != last && t + 1 != last; ++t) EXPECT_LT(t[0], t[1]) << texel;
+  }
+  // Points spread over each triangle, as the warp moves them, land in texels that list it.
+  for (int t = 0; t < g.triangle_count(); ++t) {
+    for (int a = 0; a < 60; ++a)
+      for (int b = 0; a + b < 60; ++b) {
+        const Vector2d uv = g.uv(t, (a + 1.0 / 3) / 61, (b + 1.0 / 3) / 61);
+        const Vector2d p = warp.map(uv) * 64;
+        const int texel = int(std::floor(p.y())) * 64 + int(std::floor(p.x()));
+        const auto [first, last] = cover.triangles_of(texel);
+        EXPECT_NE(std::find(first, last, t), last) << "triangle " << t << " at " << p.transpose();
+      }
+  }
 }
 
 TEST(Rasterize, SamplePointIsTheTexelCentreInsideElseTheNearestPointOfTheTriangle) {
