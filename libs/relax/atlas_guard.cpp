@@ -166,9 +166,9 @@ class DampedPass {
     cell_offsets_.assign(cells + 1, 0);
     for (int j = 0; j <= previous.height; ++j)
       for (int i = 0; i <= previous.width; ++i) {
-        const auto [ci, cj] = pass_.cell_at(previous.node(i, j));
+        const warp::WarpGrid::CellPoint at = pass_.cell_at(previous.node(i, j));
         const std::size_t n = previous.node_index(i, j);
-        cell[n] = std::size_t(cj) * std::size_t(pass_.width) + std::size_t(ci);
+        cell[n] = std::size_t(at.j) * std::size_t(pass_.width) + std::size_t(at.i);
         ++cell_offsets_[cell[n] + 1];
       }
     for (std::size_t c = 0; c < cells; ++c) cell_offsets_[c + 1] += cell_offsets_[c];
