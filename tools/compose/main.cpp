@@ -114,17 +114,16 @@ void blend_layout_seams(const Args& args, const lm::scene::Scene& scene, const l
   }
 }
 
-// One page of the final lightmap: its layers combined, smoothed, the gutter
-// filled and, with --seams, the seams of `scene.page` blended.
+// Page `page` of the final lightmap: its layers combined, smoothed, the
+// gutter filled and, with --seams (`scene` then on that page), its seams blended.
 struct Page {
   lm::Image image;
   lm::exr::Attributes attributes;
   std::optional<lm::warp::WarpGrid> warp;
 };
 
-Page compose_page(const Args& args, const lm::scene::Scene& scene, const lm::compose::Expression& expression) {
+Page compose_page(const Args& args, int page, const lm::scene::Scene& scene, const lm::compose::Expression& expression) {
   using namespace lm::compose;
-  const int page = scene.page;
   const std::vector<Layer> layers = read_layers(args, page);
   std::vector<std::string> inputs;
   for (const Layer& layer : layers) inputs.push_back(layer.path);
@@ -150,8 +149,9 @@ Page compose_page(const Args& args, const lm::scene::Scene& scene, const lm::com
   return out;
 }
 
-// The page's EXR and PNG preview.
-void write_page(const Args& args, int page, lm::Image image, const lm::exr::Attributes& attributes,
+// The page's EXR and PNG preview; with a half EXR, `image` is clamped to
+// the half range first, as the engine PNG made from it then is too.
+void write_page(const Args& args, int page, lm::Image& image, const lm::exr::Attributes& attributes,
                 lm::compose::WrittenFiles& written) {
   const bool is_half = args.pixel_type == "half";
   if (is_half)
@@ -180,7 +180,7 @@ void run_compose(const Args& args) {
   std::vector<lm::scene::EngineLightmap> engine_pages;
   for (int page = 0; page < page_count(args); ++page) {
     if (!args.seams.empty()) lm::scene::select_page(scene, page, args.seams);
-    Page composed = compose_page(args, scene, expression);
+    Page composed = compose_page(args, page, scene, expression);
     write_page(args, page, composed.image, composed.attributes, written);
     if (args.scene_out.empty()) continue;
     const EnginePageFiles files{args.outputs[std::size_t(page)], args.pngs.empty() ? "" : args.pngs[std::size_t(page)],
@@ -191,7 +191,6 @@ void run_compose(const Args& args) {
   if (!args.scene_out.empty()) write_engine_scene(std::move(scene), std::move(engine_pages), scene_files, written);
   written.keep();
 }
-
 
 }  // namespace
 

@@ -429,6 +429,25 @@ TEST(ComposeCliPages, EachPageIsComposedAsThatPageAlone) {
   EXPECT_GT(seams_blended, 0u) << "the test needs seams to blend";
 }
 
+// Without --seams there is no layout to say which page is which: output k
+// is still composed of the k-th layers alone.
+TEST(ComposeCliPages, WithoutSeamsEachOutputIsItsOwnPagesLayers) {
+  const fs::path dir = test::scratch_dir();
+  const PagedRoom room = paged_room(dir);
+  const test::ToolRun all = run("compose", page_arguments(room, dir, "final") + " --pixel-type float");
+  ASSERT_EQ(all.exit_code, 0) << all.err;
+  for (int page = 0; page < room.pages; ++page) {
+    const fs::path out = dir / ("alone-" + std::to_string(page) + ".exr");
+    const test::ToolRun one =
+        run("compose", "--direct " + room.direct[std::size_t(page)] + " -o " + quoted(out) + " --pixel-type float");
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    const exr::ExrFile paged = exr::read_exr((dir / ("final-" + std::to_string(page) + ".exr")).string());
+    const exr::ExrFile single = exr::read_exr(out.string());
+    for (const char* c : {"R", "G", "B", "A"})
+      EXPECT_TRUE(paged.image.channel(c).texels == single.image.channel(c).texels) << "page " << page << " " << c;
+  }
+}
+
 TEST(ComposeCliPages, ACountOtherThanOnePerPageIsAnError) {
   const fs::path dir = test::scratch_dir();
   const PagedRoom room = paged_room(dir);
