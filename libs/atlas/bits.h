@@ -21,6 +21,19 @@ inline void set_bits(std::uint64_t* row, int first, int last) {
   row[b] |= tail;
 }
 
+/// Clears bits first..last (inclusive, first <= last) of `row`.
+inline void clear_bits(std::uint64_t* row, int first, int last) {
+  const int a = first >> 6, b = last >> 6;
+  const std::uint64_t head = ~std::uint64_t(0) << (first & 63), tail = ~std::uint64_t(0) >> (63 - (last & 63));
+  if (a == b) {
+    row[a] &= ~(head & tail);
+    return;
+  }
+  row[a] &= ~head;
+  std::fill(row + a + 1, row + b, std::uint64_t(0));
+  row[b] &= ~tail;
+}
+
 /// The first bit of `row` at or after `from` and before `end` that equals
 /// `value`; `end` when there is none.
 inline int next_bit(const std::uint64_t* row, int from, int end, bool value) {

@@ -139,4 +139,12 @@ void Occupancy::mark(const Footprint& raw, int x, int y) {
   }
 }
 
+void Occupancy::unmark(const Footprint& raw, int x, int y) {
+  for (int r = 0; r < raw.height; ++r) {
+    std::uint64_t* bits = &levels_[0][size_t(y + r) * row_words_];
+    for (const auto& run : raw.row(r)) clear_bits(bits, kLeft + x + run[0], kLeft + x + run[1]);
+    update_row(y + r);
+  }
+}
+
 }  // namespace lm::atlas

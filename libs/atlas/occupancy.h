@@ -47,6 +47,9 @@ class Occupancy {
 
   /// Marks the raw footprint with its (0, 0) at texel (x, y) as occupied.
   void mark(const Footprint& raw, int x, int y);
+  /// Frees again what mark(raw, x, y) occupied (raw footprints never overlap,
+  /// so the atlas is as it was before that mark).
+  void unmark(const Footprint& raw, int x, int y);
 
  private:
   bool rows_have_room(const Shape& s, int y) const;

@@ -222,22 +222,26 @@ std::vector<MeshCharts> charts_by_mesh(const std::vector<Item>& items, const std
   return meshes;
 }
 
-// Places every chart of `mesh` on `page` (a copy: the page changes only when
-// all of them fit), each at its lowest row.
+// Places every chart of `mesh` on `page`, each at its lowest row, or none:
+// when one does not fit, the charts placed before it are taken off again.
 bool place_mesh(const MeshCharts& mesh, int page_index, Occupancy& page, Attempt& a, int resolution) {
   if (mesh.texels > page.free_texels()) return false;
-  Occupancy trial = page;
+  auto shape_of = [&](std::size_t c, const Placement& p) -> const Footprint& {
+    return a.candidates[std::size_t(mesh.charts[c])][std::size_t(p.candidate)].shape.raw;
+  };
   std::vector<Placement> placed;
   for (int i : mesh.charts) {
     const auto& cands = a.candidates[std::size_t(i)];
-    Placement p = lowest_placement(cands, std::vector<int>(cands.size(), 0), trial, resolution).placement;
-    if (p.candidate < 0) return false;
-    trial.mark(cands[std::size_t(p.candidate)].shape.raw, p.x, p.y);
+    Placement p = lowest_placement(cands, std::vector<int>(cands.size(), 0), page, resolution).placement;
+    if (p.candidate < 0) {
+      for (std::size_t c = placed.size(); c-- > 0;) page.unmark(shape_of(c, placed[c]), placed[c].x, placed[c].y);
+      return false;
+    }
+    page.mark(cands[std::size_t(p.candidate)].shape.raw, p.x, p.y);
     p.page = page_index;
     placed.push_back(p);
   }
   for (std::size_t c = 0; c < mesh.charts.size(); ++c) a.placement[std::size_t(mesh.charts[c])] = placed[c];
-  page = std::move(trial);
   return true;
 }
 

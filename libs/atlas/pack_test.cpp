@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include "atlas/occupancy.h"
 #include "atlas/stored_layout.h"
 #include "core/error.h"
 #include "core/random.h"
@@ -35,6 +36,35 @@ std::vector<ChartUV> random_charts(int count, double scale) {
     charts.push_back(c);
   }
   return charts;
+}
+
+// A page tried for a mesh whose last chart does not fit is given back as it
+// was: unmark undoes mark, whatever else the atlas holds.
+TEST(Occupancy, UnmarkGivesBackExactlyWhatMarkTook) {
+  Footprint square;  // 3 x 3 texels
+  square.width = square.height = 3;
+  square.runs = {{0, 2}, {0, 2}, {0, 2}};
+  square.row_start = {0, 1, 2, 3};
+  const Shape shape = make_shape(square, 1);
+  Occupancy atlas(70);
+  atlas.mark(square, 62, 10);  // across a word boundary of its rows
+  const long long free_before = atlas.free_texels();
+  int hint = 0;
+  const int fits_before = atlas.first_fit_in_row(shape, 0, hint);
+  atlas.mark(square, 1, 0);
+  atlas.mark(square, 60, 20);
+  EXPECT_EQ(atlas.free_texels(), free_before - 18);
+  atlas.unmark(square, 60, 20);
+  atlas.unmark(square, 1, 0);
+  EXPECT_EQ(atlas.free_texels(), free_before);
+  hint = 0;
+  EXPECT_EQ(atlas.first_fit_in_row(shape, 0, hint), fits_before);
+  Occupancy reference(70);
+  reference.mark(square, 62, 10);
+  for (int y = 0; y < 60; ++y) {
+    int a = 0, b = 0;
+    EXPECT_EQ(atlas.first_fit_in_row(shape, y, a), reference.first_fit_in_row(shape, y, b)) << "row " << y;
+  }
 }
 
 TEST(Pack, ChartsKeepThePaddingApartAndStayInTheAtlas) {
