@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "../room_pages.h"
 #include "../tool_runner.h"
 #include "exr/exr_io.h"
 #include "compose/seams.h"
@@ -345,23 +346,23 @@ TEST(ComposeCli, AWarpThatDoesNotFitIsOneLineAndLeavesNoFileBehind) {
             2);
 }
 
-// Pages: scenes/real/room.glb unwrapped at 16 texels/m on 256² pages (4 of
-// them), its "Room" material given extras and an extension to carry over,
-// and each page baked by the real bake.
+// Pages: the shared multi-page room (room_pages.h: scenes/real/room.glb on
+// four 256² pages at 16 texels/m, each page baked by the real bake), its
+// layout copied to DIR as .gltf with its "Room" material given extras and an
+// extension to carry over.
 struct PagedRoom {
   std::string atlas;
   int pages = 0;
-  std::vector<std::string> direct;  ///< direct-<page>.exr
+  std::vector<std::string> direct;  ///< the bake of each page
 };
 
 using Json = nlohmann::ordered_json;
 
 PagedRoom paged_room(const fs::path& dir) {
+  const test::RoomPages& baked = test::room_pages("compose-room-pages");
   PagedRoom room;
   room.atlas = (dir / "atlas.gltf").string();
-  const test::ToolRun u = run("unwrap", std::string(LM_SOURCE_DIR) + "/scenes/real/room.glb -o " + room.atlas +
-                                            " --resolution 256 --texels-per-unit 16 --quiet");
-  EXPECT_EQ(u.exit_code, 0) << u.err;
+  scene::write_scene(room.atlas, scene::read_scene(baked.atlas.string()));
   Json j = Json::parse(test::slurp(room.atlas));
   Json& material = j["materials"][0];
   material["extras"] = Json{{"kept", "yes"}};
@@ -369,11 +370,7 @@ PagedRoom paged_room(const fs::path& dir) {
   j["extensionsUsed"].push_back("KHR_materials_specular");
   std::ofstream(room.atlas) << j.dump(2);
   room.pages = scene::read_scene(room.atlas).atlas.pages;
-  for (int page = 0; page < room.pages; ++page) {
-    room.direct.push_back((dir / ("direct-" + std::to_string(page) + ".exr")).string());
-    const test::ToolRun b = run("bake", room.atlas + " --page " + std::to_string(page) + " --samples 2 -o " + room.direct.back());
-    EXPECT_EQ(b.exit_code, 0) << b.err;
-  }
+  for (const fs::path& lightmap : baked.lightmaps) room.direct.push_back(lightmap.string());
   return room;
 }
 
